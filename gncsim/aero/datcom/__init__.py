@@ -12,7 +12,7 @@ No DATCOM code or binary is part of gncsim; see ``docs/datcom.md``.
 """
 
 from gncsim.aero.datcom.cache import cached_tables, load_tables, tables_from_dict, tables_to_dict
-from gncsim.aero.datcom.convert import to_aero_tables
+from gncsim.aero.datcom.convert import printed_cp, to_aero_tables
 from gncsim.aero.datcom.deck import DatcomGrid, write_deck
 from gncsim.aero.datcom.export import output_to_dict, write_csv
 from gncsim.aero.datcom.parser import CaseFailure, DatcomCase, DatcomOutput, Table, parse_output
@@ -31,6 +31,7 @@ __all__ = [
     "write_csv",
     "output_to_dict",
     "to_aero_tables",
+    "printed_cp",
     "cached_tables",
     "load_tables",
     "tables_to_dict",

@@ -27,8 +27,17 @@ Small angles
 DATCOM prints the slope at α = 0 (``CNα = CLA + CD`` there), which differs
 from the secant to the first tabulated α (the body's vortex lift grows with
 α). So that the simulator's small-α queries see DATCOM's α = 0 slope, a row at
-``slope_point_deg`` (default 0.25°) is inserted with ``CN = CNα·α``, CP and CA
-interpolated.
+``slope_point_deg`` (default 0.25°) is inserted: the first tabulated row
+(α₁, 2° in gncsim's decks) scaled by ``CNα·α / CN(α₁)`` of the whole rocket,
+body and fins alike, with the CPs of α₁ and CA interpolated. The whole rocket
+then has DATCOM's α = 0 slope *and* DATCOM's printed CP at α₁
+(:func:`printed_cp`), the one CP gncsim calls "the DATCOM CP". Taking the body's
+and the fins' own α = 0 slopes instead would put the small-α CP up to 1.5
+calibres aft of DATCOM's printed CP above Mach 1 (the body's α = 0 slope comes
+without the cross-flow lift that its α₁ CP includes). The price is the split
+between body and fins at α → 0, which is that of α₁: above Mach 1 the fins
+carry up to about 13 % less of the slope than DATCOM's α = 0 build-up implies
+(Calisto at Mach 2), the body correspondingly more.
 
 Transonic rows
 --------------
@@ -54,7 +63,7 @@ from gncsim.aero.tables import AeroTables
 from gncsim.errors import GncsimInputError
 from gncsim.vehicle.geometry import RocketGeometry
 
-__all__ = ["to_aero_tables", "configuration_key"]
+__all__ = ["to_aero_tables", "configuration_key", "printed_cp"]
 
 _QUANTITIES = ("CN", "CM", "CA", "XCP", "CD", "CLA")
 
@@ -134,6 +143,44 @@ def _fill_vector(v: np.ndarray, machs: np.ndarray, what: str, filled: dict) -> n
     return out
 
 
+def printed_cp(table: Table) -> float:
+    """DATCOM's centre of pressure of one printed configuration, m from the nose tip.
+
+    This is the one definition of "the DATCOM CP" in gncsim:
+    ``x = XCG − XCP·CBARR`` at the first tabulated α > 0, with DATCOM's own
+    printed XCP (``CM/CN`` in CBARR, positive forward; ``CM/CN`` where XCP is
+    not printed). :func:`to_aero_tables` builds tables whose small-α CP
+    (:meth:`AeroTables.cp`) is this value for the configuration the
+    simulator flies, ``gncsim datcom --run`` prints it, and ``docs/aero.md``
+    compares the estimator against it.
+
+    DATCOM prints no XCP at α = 0 (``******``), and its α = 0 CMA is not
+    consistent for the supersonic body alone (FORMAT.md §4.4), so the CP at
+    α → 0 cannot be taken from the α = 0 row.
+
+    Parameters
+    ----------
+    table : Table
+        A static table with α = 0 and at least one α > 0.
+
+    Returns
+    -------
+    float
+        The CP station, or NaN when the table has no α > 0 with a number.
+    """
+    alpha = table.alpha
+    positive = np.flatnonzero(np.isfinite(alpha) & (alpha > 0.0))
+    if not len(positive):
+        return math.nan
+    i = positive[np.argmin(alpha[positive])]
+    ratio = float(table.column("XCP")[i])
+    if not math.isfinite(ratio):
+        cn, cm = float(table.column("CN")[i]), float(table.column("CM")[i])
+        ratio = cm / cn if cn else math.nan
+    c = table.condition
+    return c.xcg - ratio * c.cbarr
+
+
 def _cp_station(cn: np.ndarray, cm: np.ndarray, xcp: np.ndarray, xcg: np.ndarray, cbarr: np.ndarray) -> np.ndarray:
     """CP station from the nose tip: XCG − XCP·CBARR, with XCP = CM/CN where not printed."""
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -187,6 +234,13 @@ def to_aero_tables(
     outputs = [output] if isinstance(output, DatcomOutput) else list(output)
     for o in outputs:
         o.raise_for_failures()
+        for c in o.cases:
+            if c.zero_alpha_cn:
+                config, mach, alt, cn = c.zero_alpha_cn[0]
+                raise GncsimInputError(
+                    f"DATCOM case {c.index}: CN = {cn:g} at α = 0 in {config} at Mach {mach:g} (a symmetric "
+                    "rocket has CN = 0 there), so its α = 0 slope is wrong too. DATCOM does this with a coarse α "
+                    "schedule: run it again with at least four angles of attack", file=o.source)
     n_fins = geometry.fin_sets[0].count if geometry.fin_sets else 0
     if len(geometry.fin_sets) > 1 or n_fins not in (0, 2, 4):
         raise GncsimInputError("DATCOM tables can only describe one set of 2 or 4 fins", field="fins")
@@ -294,11 +348,22 @@ def to_aero_tables(
     a_s = math.radians(slope_point_deg) if slope_point_deg else None
     if a_s is not None and 0.0 < a_s < alpha_rad[1]:
         frac = a_s / alpha_rad[1]
+        # the first tabulated row scaled down to DATCOM's α = 0 slope: body and fins keep their shares
+        # and CPs of that row, so the whole rocket has CNα = CLA + CD (α = 0) and the CP DATCOM prints at
+        # the first α > 0 (printed_cp)
+        slope = slope_b + 2.0 * slope_f
+        cn_first = cnb[:, 1] + (2.0 * fin_cn[0, :, 1] if n_sets else 0.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            scale = np.where(cn_first > 0.0, slope * alpha_rad[1] / cn_first, np.nan) * frac
+        if not np.all(np.isfinite(scale)):
+            bad = machs[~np.isfinite(scale)]
+            raise GncsimInputError(f"DATCOM's normal force at the first α > 0 is not positive at Mach "
+                                   f"{', '.join(f'{m:g}' for m in bad)}", file=outputs[0].source)
         alpha_rad = np.insert(alpha_rad, 1, a_s)
-        cnb = np.insert(cnb, 1, slope_b * a_s, axis=1)
+        cnb = np.insert(cnb, 1, cnb[:, 1] * scale, axis=1)
         xb = np.insert(xb, 1, xb[:, 1], axis=1)
         ca = np.insert(ca, 1, ca[:, 0] + frac * (ca[:, 1] - ca[:, 0]), axis=1)
-        fin_cn = np.insert(fin_cn, 1, (slope_f * a_s)[None, :], axis=2) if n_sets else np.zeros(
+        fin_cn = np.insert(fin_cn, 1, fin_cn[:, :, 1] * scale[None, :], axis=2) if n_sets else np.zeros(
             (0, len(machs), len(alpha_rad)))
     elif not n_sets:
         fin_cn = np.zeros((0, len(machs), len(alpha_rad)))

@@ -16,7 +16,9 @@ checklist of ``tests/data/datcom/FORMAT.md`` §8:
 * ``$WGPLNF`` (and ``$VTPLNF``/``$VFPLNF`` for a cruciform set) with the
   planform extended to the centre line, and the NACA section cards.
 
-What DATCOM cannot take is refused with a :class:`~gncsim.errors.GncsimInputError`:
+What DATCOM cannot take is refused with a :class:`~gncsim.errors.GncsimInputError`
+whose ``field`` is the rocket-file path of the cause (``fins[0].count``,
+``body.tail.aft_diameter``...), so that the caller can add the file and line:
 
 * more than one fin set — DATCOM has one wing; a second set would have to be
   a horizontal tail, whose pitching moment DATCOM drops (FORMAT.md §3.8);
@@ -27,8 +29,13 @@ What DATCOM cannot take is refused with a :class:`~gncsim.errors.GncsimInputErro
   nose, a cylinder and one conical after-body).
 
 A grid with more than 20 Mach numbers, altitudes or angles is split into
-several cases (the Cartesian product of the chunks), each a complete deck
-ending with ``NEXT CASE``.
+several cases (the Cartesian product of nearly equal chunks), each a complete
+deck ending with ``NEXT CASE``. At least :data:`MIN_ALPHA` angles of attack are
+written in every case (:func:`complete_alpha`): with three, DATCOM's α = 0
+row is wrong.
+
+Body stations and radii come from the exact geometry (:func:`body_stations`),
+and no radius aft of the nose tip is ever written as zero.
 """
 
 from __future__ import annotations
@@ -37,11 +44,11 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from gncsim.aero.datcom.cards import MAX_ARRAY, check_cards, namelist_cards
+from gncsim.aero.datcom.cards import MAX_ARRAY, check_cards, format_real, namelist_cards
 from gncsim.errors import GncsimInputError
 from gncsim.vehicle.geometry import FinSet, RocketGeometry
 
-__all__ = ["DatcomGrid", "write_deck", "body_stations", "fin_planform", "split_grid"]
+__all__ = ["DatcomGrid", "MIN_ALPHA", "write_deck", "body_stations", "complete_alpha", "fin_planform", "split_grid"]
 
 #: Nose shapes DATCOM's supersonic methods treat as a cone (BNOSE=1); all
 #: others are entered as ogives (BNOSE=2), with their true radii at the stations.
@@ -106,9 +113,54 @@ def _check_grid(mach, altitude, alpha_deg, stmach, tsmach, field_prefix: str = "
 
 
 def split_grid(values: Sequence[float], size: int = MAX_ARRAY) -> list[list[float]]:
-    """Split a list into consecutive chunks of at most ``size`` values."""
+    """Split a list into as few consecutive chunks of at most ``size`` values as possible,
+    of nearly equal length (23 values give 12 + 11, not 20 + 3)."""
     values = list(values)
-    return [values[i:i + size] for i in range(0, len(values), size)]
+    if not values:
+        return []
+    n = -(-len(values) // size)
+    bounds = [round(k * len(values) / n) for k in range(n + 1)]
+    return [values[a:b] for a, b in zip(bounds, bounds[1:])]
+
+
+#: Fewest angles of attack written per case. With three (0, 2, 4 deg) a real
+#: DATCOM run of the test rocket printed CN = -0.016 at α = 0 and a CLA 5 % high
+#: (13.86 instead of 13.19 /rad at Mach 0.3); every real run in
+#: tests/data/datcom/ has at least six angles and CN = 0 at α = 0.
+MIN_ALPHA = 4
+
+
+def complete_alpha(alpha_deg: Sequence[float], minimum: int = MIN_ALPHA, top: float = 90.0) -> list[float]:
+    """The angle-of-attack schedule with at least ``minimum`` values.
+
+    Missing values continue the last step upwards (2° when only one angle is
+    given) while they stay at or below ``top``; beyond that, the widest gap is
+    halved.
+
+    Parameters
+    ----------
+    alpha_deg : sequence of float
+        Ascending angles of attack, deg.
+    minimum : int
+        Fewest values returned.
+    top : float
+        Largest angle added, deg.
+
+    Returns
+    -------
+    list of float
+        ``alpha_deg`` itself when it is long enough, else a longer ascending list
+        that contains every given angle.
+    """
+    out = [float(a) for a in alpha_deg]
+    while out and len(out) < minimum:
+        step = out[-1] - out[-2] if len(out) > 1 else 2.0
+        if out[-1] + step <= top:
+            out.append(out[-1] + step)
+        else:
+            width, i = max((b - a, i) for i, (a, b) in enumerate(zip(out, out[1:])))
+            out.insert(i + 1, out[i] + 0.5 * width)
+    return out
 
 
 def _fin_set(geometry: RocketGeometry) -> FinSet | None:
@@ -119,7 +171,7 @@ def _fin_set(geometry: RocketGeometry) -> FinSet | None:
             f"DATCOM takes one fin set, this rocket has {len(geometry.fin_sets)}: Digital DATCOM has a single "
             "wing, and a second set entered as horizontal tail loses its pitching moment. Use the built-in "
             "estimator (aero: {source: estimator}) for this rocket",
-            field="fins",
+            field="fins[1]",
         )
     fins = geometry.fin_sets[0]
     if fins.count not in (2, 4):
@@ -128,9 +180,10 @@ def _fin_set(geometry: RocketGeometry) -> FinSet | None:
             "Use the built-in estimator (aero: {source: estimator}) for this rocket",
             field="fins[0].count",
         )
-    for name in ("root_chord", "span", "body_radius"):
+    for name, where in (("root_chord", "fins[0].root_chord"), ("span", "fins[0].span"),
+                        ("body_radius", "body.diameter")):
         if not getattr(fins, name) > 0.0:
-            raise GncsimInputError(f"fin {name} must be positive for DATCOM", field=f"fins[0].{name}")
+            raise GncsimInputError(f"fin {name} must be positive for DATCOM", field=where)
     if fins.tip_chord < 0.0:
         raise GncsimInputError("fin tip chord must not be negative", field="fins[0].tip_chord")
     if not 0.0 < fins.station < geometry.length:
@@ -175,9 +228,16 @@ def body_stations(geometry: RocketGeometry, n_nose: int = 10) -> tuple[list[floa
     """Body stations and radii for ``$BODY`` (at most 20).
 
     The nose gets ``n_nose`` intervals, denser towards the tip (a half-cosine
-    spacing), then the cylinder, the fin root leading edge, the start of a
-    boat tail and the base are added, and the cylinder is filled with evenly
-    spaced stations up to 20.
+    spacing), then the cylinder, the fin root leading and trailing edges, the
+    start of a boat tail and the base are added, and the longest gaps aft of
+    the nose are halved until there are 20 stations.
+
+    Every station is computed from the exact geometry and clamped to the body
+    (0 to ``geometry.length``); the base is exactly ``geometry.length``, and
+    each radius is the radius of the body at that exact station, so a station
+    that lies on the base by construction never reads as "outside the body"
+    (radius 0). Rounding to the card's 6 significant digits happens only when
+    the deck is printed.
 
     Parameters
     ----------
@@ -190,33 +250,68 @@ def body_stations(geometry: RocketGeometry, n_nose: int = 10) -> tuple[list[floa
     -------
     x, r : list of float
         Stations, m from the nose tip, and radii, m.
+
+    Raises
+    ------
+    GncsimInputError
+        More than 20 stations are needed.
     """
+    length = geometry.length
     L = geometry.nose.length
-    nose = [L * (1.0 - math.cos(0.5 * math.pi * i / n_nose)) for i in range(n_nose + 1)]
-    tube_end = L + geometry.body_length
-    required = {round(v, 6) for v in nose}
-    required.add(round(tube_end, 6))
-    required.add(round(geometry.length, 6))
+    # stations closer than this, or printed alike on the card, are the same station
+    tol = 1e-6 * max(length, 1.0)
+
+    def clamp(v: float) -> float:
+        return min(max(v, 0.0), length)
+
+    required = [clamp(L * (1.0 - math.cos(0.5 * math.pi * i / n_nose))) for i in range(n_nose + 1)]
+    required.append(clamp(L + geometry.body_length))
     for t in geometry.transitions:
-        required.add(round(t.station, 6))
+        required += [clamp(t.station), clamp(t.station + t.length)]
     for f in geometry.fin_sets:
-        required.add(round(f.station, 6))
-        if f.station + f.root_chord < geometry.length:
-            required.add(round(f.station + f.root_chord, 6))
-    xs = sorted(v for v in required if 0.0 <= v <= geometry.length + 1e-9)
+        required += [clamp(f.station), clamp(f.station + f.root_chord)]
+    required += [0.0, length]
+    xs: list[float] = []
+    for v in sorted(required):
+        if xs and (v - xs[-1] <= tol or format_real(v) == format_real(xs[-1])):
+            # keep the exact ends of the body
+            if v == length:
+                xs[-1] = length
+            continue
+        xs.append(v)
     # fill the longest gaps aft of the nose until 20 stations
     while len(xs) < MAX_ARRAY:
-        gaps = [(b - a, i) for i, (a, b) in enumerate(zip(xs, xs[1:])) if a >= L - 1e-9]
+        # equal gaps (to round-off) are split aft first
+        gaps = [(round(b - a, 9), i) for i, (a, b) in enumerate(zip(xs, xs[1:])) if a >= L - tol]
         if not gaps:
             break
         width, i = max(gaps)
-        if width < 0.05 * geometry.length:
+        if width < 0.05 * length:
             break
-        xs.insert(i + 1, round(0.5 * (xs[i] + xs[i + 1]), 6))
+        xs.insert(i + 1, 0.5 * (xs[i] + xs[i + 1]))
     if len(xs) > MAX_ARRAY:
         raise GncsimInputError(f"the body needs {len(xs)} stations, DATCOM takes {MAX_ARRAY}", field="body")
-    rs = [round(geometry.radius_at(x), 6) for x in xs]
+    rs = [geometry.radius_at(x) for x in xs]
+    _check_radii(xs, rs, length)
     return xs, rs
+
+
+def _check_radii(xs: Sequence[float], rs: Sequence[float], length: float) -> None:
+    """Every station aft of the nose tip lies on the body and has a positive radius.
+
+    DATCOM takes a zero radius without complaint and then drops the body's
+    supersonic normal force (a body ending in a point), which silently moves
+    the CP by calibres; a zero radius here is therefore never written.
+    """
+    for k, (x, r) in enumerate(zip(xs, rs)):
+        if not 0.0 <= x <= length:
+            raise GncsimInputError(f"body station {k + 1} ({x!r} m) lies outside the body (0 to {length!r} m)",
+                                   field="body")
+        if k > 0 and not (r > 0.0 and math.isfinite(r)):
+            raise GncsimInputError(f"the body radius at station {x:.6g} m is {r!r}: DATCOM would take it as "
+                                   "a body that ends in a point", field="body")
+    if len(xs) < 2 or xs[0] != 0.0 or xs[-1] != length:
+        raise GncsimInputError("the DATCOM body stations must run from the nose tip to the base", field="body")
 
 
 def _body_namelist(geometry: RocketGeometry) -> dict:
@@ -225,7 +320,7 @@ def _body_namelist(geometry: RocketGeometry) -> dict:
     tube_end = nose.length + geometry.body_length
     if len(trs) > 1:
         raise GncsimInputError("DATCOM takes at most one boat tail; this rocket has several transitions",
-                               field="transitions")
+                               field="body.tail")
     values: dict = {}
     xs, rs = body_stations(geometry)
     values["NX"] = float(len(xs))
@@ -233,11 +328,13 @@ def _body_namelist(geometry: RocketGeometry) -> dict:
     if trs:
         t = trs[0]
         if t.aft_radius >= t.fore_radius:
-            raise GncsimInputError("DATCOM cannot take a flare or shoulder; only a boat tail (aft radius smaller)",
-                                   field="transitions[0]")
+            raise GncsimInputError(
+                f"DATCOM cannot take a flare (aft diameter {2 * t.aft_radius:g} m, body {2 * t.fore_radius:g} m): "
+                "its body methods know only a boat tail, whose aft diameter is smaller. Use the built-in "
+                "estimator (aero: {source: estimator}) for this rocket", field="body.tail.aft_diameter")
         if abs(t.station - tube_end) > 1e-6:
             raise GncsimInputError("the boat tail must start at the end of the body tube for DATCOM",
-                                   field="transitions[0].station")
+                                   field="body.tail")
         values["BTAIL"] = 1.0
     values["BLN"] = nose.length
     values["BLA"] = geometry.body_length
@@ -282,7 +379,8 @@ def write_deck(
     altitude : sequence of float
         Altitudes, m, ascending.
     alpha_deg : sequence of float
-        Angles of attack, deg, ascending.
+        Angles of attack, deg, ascending. Fewer than :data:`MIN_ALPHA` are
+        completed by :func:`complete_alpha`.
     xcg : float
         Moment reference (``XCG``), m from the nose tip: the point the simulator uses.
     caseid : str
@@ -313,8 +411,9 @@ def write_deck(
     """
     mach, altitude, alpha_deg = list(map(float, mach)), list(map(float, altitude)), list(map(float, alpha_deg))
     _check_grid(mach, altitude, alpha_deg, stmach, tsmach)
+    alpha_deg = complete_alpha(alpha_deg)
     if not 0.0 <= xcg <= geometry.length:
-        raise GncsimInputError(f"moment reference {xcg} m lies outside the body", field="xcg")
+        raise GncsimInputError(f"moment reference {xcg} m lies outside the body", field="mass.dry.cg")
     fins = _fin_set(geometry)
     body = _body_namelist(geometry)
     d = geometry.diameter

@@ -250,6 +250,12 @@ class DatcomCase:
         Messages that did not stop the case.
     cards_listed : bool
         False for a case that appears only in the input echo (DATCOM stopped before it).
+    zero_alpha_cn : list of tuple
+        ``(configuration, mach, altitude, CN)`` for every table of a symmetric
+        configuration (see :func:`symmetric_cards`) that prints a non-zero CN at
+        α = 0. A symmetric configuration has CN = 0 there; DATCOM prints
+        otherwise when its α grid is too coarse (three angles), and the
+        α = 0 slope of that table is then wrong too. Each entry also adds a warning.
     """
 
     index: int
@@ -261,6 +267,7 @@ class DatcomCase:
     failure: CaseFailure | None = None
     warnings: list[str] = field(default_factory=list)
     cards_listed: bool = True
+    zero_alpha_cn: list[tuple[str, float, float, float]] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:
@@ -361,13 +368,15 @@ def parse_output(source: str | Path) -> DatcomOutput:
     else:
         text = source
     lines = text.replace("\r\n", "\n").split("\n")
-    if not any("DATCOM" in ln for ln in lines[:60]) and not any(_CASE_START in ln for ln in lines):
-        raise GncsimInputError("this is not Digital DATCOM output (no DATCOM banner or case listing)", file=name)
+    if not _is_datcom_output(lines):
+        raise GncsimInputError("this is not Digital DATCOM output (no DATCOM program banner, input-card echo or "
+                               "case listing)", file=name)
     end_of_job = any(ln[1:].strip() == "END OF JOB." for ln in lines[-20:])
 
     echo = _read_echo(lines)
     starts = [i for i, ln in enumerate(lines) if _CASE_START in ln]
     cases: list[DatcomCase] = []
+    seen_cards: list[str] = []  # cards of this and every earlier case (SAVE carries them over)
     for k, start in enumerate(starts):
         stop = starts[k + 1] if k + 1 < len(starts) else len(lines)
         seg = lines[start + 1:stop]
@@ -380,6 +389,9 @@ def parse_output(source: str | Path) -> DatcomOutput:
                 case.caseid = c[6:].strip()
         echo_cards = echo[case.index - 1] if case.index - 1 < len(echo) else []
         _read_results(case, seg, body_at, echo_cards)
+        seen_cards += case.cards
+        if symmetric_cards(seen_cards):
+            _flag_zero_alpha_cn(case)
         cases.append(case)
     # echo cases that never got a listing (the program stopped before them)
     for k in range(len(cases), len(echo)):
@@ -391,6 +403,21 @@ def parse_output(source: str | Path) -> DatcomOutput:
     if not end_of_job:
         _mark_crash(cases, echo)
     return DatcomOutput(cases=cases, end_of_job=end_of_job, source=name)
+
+
+#: Lines only the program itself prints, in its print layout (carriage-control column first): the
+#: banner, the input-error legend, the card echo and the case listing.
+_PROGRAM_LINES = re.compile(
+    r"^(?:\s+\*\s+USAF STABILITY AND CONTROL\s+DIGITAL DATCOM\s+\*"
+    r"|[ 01]\s+CONERR - INPUT ERROR CHECKING"
+    r"|[ 01]\*+\s+INPUT DATA CARDS\s+\*+"
+    r"|[ 01]\s+" + re.escape(_CASE_START) + r")\s*$")
+
+
+def _is_datcom_output(lines: list[str]) -> bool:
+    """True for text the DATCOM program printed; a file that merely mentions DATCOM, or quotes
+    its messages, is not."""
+    return any(_PROGRAM_LINES.match(ln) for ln in lines)
 
 
 def _read_echo(lines: list[str]) -> list[list[tuple[str, str]]]:
@@ -522,6 +549,67 @@ def _read_results(case: DatcomCase, seg: list[str], start: int, echo_cards: list
         if extra:
             reason += "; also: " + "; ".join(extra)
         case.failure = CaseFailure(case.index, case.caseid, kind, reason, card)
+
+
+_ASYMMETRIC_NAMELISTS = ("WGSCHR", "HTSCHR", "VTSCHR", "VFSCHR", "SYMFLP", "ASYFLP", "CONTAB", "TRNJET", "HYPEFF",
+                         "LARWB", "TVTPAN", "TWOMOP", "JETPWR", "PROPWR", "GRNDEF", "EXPR")
+_ZERO_WHEN_SYMMETRIC = ("ALIW", "ALIH", "ZCG", "TWISTA")
+
+
+def symmetric_cards(cards: list[str]) -> bool:
+    """True when the input cards describe a configuration that is symmetric in pitch.
+
+    That is the case for every rocket: ``$BODY`` without ``ZU``/``ZL`` (camber),
+    fins with symmetric NACA sections (``NACA-x-4-00tt``) and no section
+    namelist, no incidence or twist (``ALIW``, ``ALIH``, ``TWISTA``, ``ZCG`` zero
+    or absent) and no flap, jet, power or ground-effect namelist. Anything else
+    (the aircraft samples, a cambered body) may have CN ≠ 0 at α = 0.
+    """
+    text = "\n".join(c for c in cards if c.strip()[:1] == "$" or c[:1] == " ") + "\n"
+    for card in cards:
+        if card.startswith("NACA") and not re.match(r"NACA[- ][WHVF][- ]4[- ]00\d\d\s*$", card.strip()):
+            return False
+    try:
+        from gncsim.aero.datcom.cards import read_namelists
+
+        namelists: dict = {}
+        for case in read_namelists(text):
+            for name, values in case.items():
+                if name != "_cards":
+                    namelists.setdefault(name, {}).update(values)
+    except (ValueError, TypeError):
+        return False
+    if any(name in namelists for name in _ASYMMETRIC_NAMELISTS):
+        return False
+    body = namelists.get("BODY", {})
+    if "ZU" in body or "ZL" in body:
+        return False
+    for values in namelists.values():
+        for var in _ZERO_WHEN_SYMMETRIC:
+            v = values.get(var, 0.0)
+            if not isinstance(v, float) or v != 0.0:
+                return False
+    return True
+
+
+def _flag_zero_alpha_cn(case: DatcomCase) -> None:
+    """Record every static table whose CN at α = 0 is printed non-zero."""
+    for t in case.static:
+        rows = np.flatnonzero(t.alpha == 0.0)
+        if not len(rows):
+            continue
+        cn = float(t.column("CN")[rows[0]])
+        if math.isfinite(cn) and cn != 0.0:
+            c = t.condition
+            case.zero_alpha_cn.append((t.configuration, c.mach, c.altitude, cn))
+    if case.zero_alpha_cn:
+        config, mach, alt, cn = case.zero_alpha_cn[0]
+        more = len(case.zero_alpha_cn) - 1
+        case.warnings.append(
+            f"CN = {cn:g} at alpha = 0 in {config} at Mach {mach:g}, altitude {alt:g}"
+            + (f" (and {more} more table{'s' if more > 1 else ''})" if more else "")
+            + ": a symmetric configuration has CN = 0 there, so the alpha = 0 row (and CLA) of these tables "
+            "is wrong. DATCOM does this when the alpha schedule is too coarse: give at least four angles of attack")
 
 
 def _condition(values_line: str, units_line: str) -> FlightCondition:

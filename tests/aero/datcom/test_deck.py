@@ -104,9 +104,9 @@ def test_boat_tail_sets_btail(rocket):
 @pytest.mark.parametrize(
     "change, field",
     [
-        (lambda g: dataclasses.replace(g, fin_sets=g.fin_sets * 2), "fins"),
+        (lambda g: dataclasses.replace(g, fin_sets=g.fin_sets * 2), "fins[1]"),
         (lambda g: dataclasses.replace(g, fin_sets=(dataclasses.replace(g.fin_sets[0], count=3),)), "fins[0].count"),
-        (lambda g: dataclasses.replace(g, transitions=(Transition(1.50, 0.1, 0.05, 0.06),)), "transitions[0]"),
+        (lambda g: dataclasses.replace(g, transitions=(Transition(1.50, 0.1, 0.05, 0.06),)), "body.tail.aft_diameter"),
     ],
 )
 def test_refuses_geometry_datcom_cannot_take(rocket, change, field):
@@ -148,3 +148,119 @@ def test_rocket_file_gives_the_same_deck_as_the_geometry(rocket, data):
         assert from_file["SYNTHS"][var] == pytest.approx(ref["SYNTHS"][var], rel=1e-5)
     for var in ("BNOSE", "BLN", "BLA"):
         assert from_file["BODY"][var] == pytest.approx(ref["BODY"][var])
+
+
+# ----------------------------------------------------------------------------- body stations and radii
+_TUBES = [1.914366, 1.2, 0.7000001, 1.0 / 3.0, 2.4726559999999997, 0.1 + 0.2]
+_TAILS = [None, (0.06, 0.087), (0.30, 0.06), (0.011, 0.125), (1e-3, 0.1)]
+_OVERHANG = [0.0, 0.03, -0.02]
+
+
+def _calisto_like(tube: float, tail, overhang: float):
+    """A Calisto-sized rocket (0.127 m, von Karman nose of 0.55829 m) with the fins' trailing edge
+    ``overhang`` behind (positive) or ahead of the base."""
+    from gncsim.vehicle.geometry import FinSet, Nose, RocketGeometry
+
+    r = 0.0635
+    nose = Nose("von_karman", 0.55829, r)
+    trs = () if tail is None else (Transition(0.55829 + tube, tail[0], r, 0.5 * tail[1]),)
+    length = RocketGeometry(nose, tube, trs).length
+    station = min(length - 0.12 + overhang, 0.55829 + tube - 0.001)
+    fins = FinSet(4, 0.12, 0.06, 0.11, 0.06, 0.005, station, r)
+    return RocketGeometry(nose, tube, trs, (fins,))
+
+
+@pytest.mark.parametrize("tube", _TUBES)
+@pytest.mark.parametrize("tail", _TAILS)
+@pytest.mark.parametrize("overhang", _OVERHANG)
+def test_every_radius_is_positive_and_the_base_is_exact(tube, tail, overhang):
+    """The R = 0.0 deck bug as a class: whatever float length the body has, the last station is the base
+    (as printed) and its radius the base radius, and no radius aft of the tip is zero."""
+    g = _calisto_like(tube, tail, overhang)
+    body = read_namelists(write_deck(g, [0.3, 2.0], [0.0], ALPHA, 0.5 * g.length))[0]["BODY"]
+    x, r = body["X"], body["R"]
+    assert len(x) == len(r) == body["NX"] <= 20
+    assert x[0] == 0.0 and r[0] == 0.0
+    assert all(ri > 0.0 for ri in r[1:]), list(zip(x, r))
+    assert all(b > a for a, b in zip(x, x[1:]))  # distinct on the card too
+    assert x[-1] == pytest.approx(float(format_real(g.length)), abs=0.0)
+    assert r[-1] == pytest.approx(g.aft_radius, rel=1e-5)
+    # every printed radius is the body's radius at the station, within the card's 6 digits
+    for xi, ri in zip(x, r):
+        near = [g.radius_at(min(xi * f, g.length)) for f in (1.0 - 1e-5, 1.0, 1.0 + 1e-5)]
+        assert min(near) - 2e-6 <= ri <= max(near) + 2e-6, (xi, ri, near)
+
+
+@pytest.mark.parametrize("k", range(1, 20))
+def test_deck_writer_refuses_a_zero_radius_on_the_body(rocket, monkeypatch, k):
+    """The assertion behind the fix: any zero radius aft of the tip stops the deck."""
+    from gncsim.aero.datcom import deck as deck_module
+    from gncsim.vehicle.geometry import RocketGeometry
+
+    xs, _ = deck_module.body_stations(rocket)
+    target = xs[min(k, len(xs) - 1)]
+    real = RocketGeometry.radius_at
+    monkeypatch.setattr(RocketGeometry, "radius_at", lambda self, x: 0.0 if x == target else real(self, x))
+    with pytest.raises(GncsimInputError, match="ends in a point") as err:
+        write_deck(rocket, [0.3], [0.0], ALPHA, 0.9)
+    assert err.value.field == "body"
+
+
+@pytest.mark.parametrize("stem", ["calisto", "calisto_notail", "calisto_long_boattail"])
+def test_rocket_file_writes_the_deck_real_datcom_ran(stem):
+    """The deck gncsim writes now is the corrected deck of the real DATCOM runs (SOURCES.md): all
+    namelists equal, and the body profile equal at DATCOM's stations (cylinder stations may differ)."""
+    from datcom_helpers import CALISTO_RUNS, DATA
+
+    from gncsim.build import build_geometry, build_mass, datcom_grid
+    from gncsim.config.loader import load_rocket_file
+
+    loaded = load_rocket_file(CALISTO_RUNS[stem])
+    g = build_geometry(loaded.config)
+    grid = datcom_grid(loaded, build_mass(loaded).dry_cg)
+    ours = read_namelists(write_deck(g, grid.mach, grid.altitude, grid.alpha_deg, grid.xcg, caseid="CALISTO"))[0]
+    ref = read_namelists((DATA / "rocket" / f"{stem}.inp").read_text())[0]
+    assert ours.keys() == ref.keys() and ours["_cards"] == ref["_cards"]
+    for name in ref:
+        if name == "_cards":
+            continue
+        for var, value in ref[name].items():
+            if name == "BODY" and var in ("X", "R"):
+                continue
+            assert ours[name][var] == pytest.approx(value, rel=1e-5, abs=1e-6), (name, var)
+    x, r = np.array(ours["BODY"]["X"]), np.array(ours["BODY"]["R"])
+    rx, rr = np.array(ref["BODY"]["X"]), np.array(ref["BODY"]["R"])
+    assert x[-1] == pytest.approx(rx[-1], abs=1e-6) and r[-1] == pytest.approx(rr[-1], abs=1e-6)
+    assert np.interp(rx, x, r) == pytest.approx(rr, abs=6e-4)
+    # the decks DATCOM ran as gncsim used to write them end in R = 0.0
+    old = DATA / "rocket" / f"{stem}_r0.inp"
+    if old.is_file():
+        assert read_namelists(old.read_text())[0]["BODY"]["R"][-1] == 0.0
+
+
+# ----------------------------------------------------------------------------- angle-of-attack schedule
+@pytest.mark.parametrize("alpha", [[0.0], [0.0, 2.0], [0.0, 2.0, 4.0], [0.0, 45.0, 90.0], [0.0, 89.0],
+                                   [0.0, 30.0, 60.0], [-4.0, 0.0, 4.0], [0.0, 1.0, 2.0, 3.0],
+                                   [float(a) for a in range(21)], [float(a) for a in range(23)],
+                                   [0.5 * a for a in range(41)], [float(a) for a in range(61)]])
+def test_every_case_has_at_least_four_angles(rocket, alpha):
+    from gncsim.aero.datcom.deck import MIN_ALPHA
+
+    cases = read_namelists(write_deck(rocket, [0.3], [0.0], alpha, 0.9))
+    written = sorted({a for c in cases for a in c["FLTCON"]["ALSCHD"]})
+    assert set(alpha) <= set(written) and max(written) <= 90.0
+    for c in cases:
+        a = c["FLTCON"]["ALSCHD"]
+        assert MIN_ALPHA <= len(a) == c["FLTCON"]["NALPHA"] <= 20
+        assert all(y > x for x, y in zip(a, a[1:]))
+    if len(alpha) >= MIN_ALPHA:
+        assert written == sorted(alpha)  # a long enough schedule is written as given
+
+
+def test_split_grid_chunks_are_nearly_equal():
+    from gncsim.aero.datcom.deck import split_grid
+
+    for n in range(1, 90):
+        chunks = split_grid(list(range(n)))
+        assert [v for c in chunks for v in c] == list(range(n))
+        assert len(chunks) == -(-n // 20) and max(map(len, chunks)) - min(map(len, chunks)) <= 1

@@ -119,3 +119,92 @@ def test_csv_and_json_export(data, tmp_path):
     assert st["flags"]["XCP"][0] == "******"
     assert d["cases"][0]["status"] == "ok"
     assert np.isclose(d["cases"][0]["body_properties"][0]["base_drag"], 0.06329)
+
+
+# ----------------------------------------------------------------------------- what is DATCOM output
+_NOT_OUTPUT = [
+    "DATCOM\n",
+    "Digital DATCOM is a USAF program.\nIt prints tables.\n",
+    "USAF DIGITAL DATCOM notes\n" + "line\n" * 100,
+    "CASEID DATCOM TEST\nNEXT CASE\n",
+]
+
+
+@pytest.mark.parametrize("text", _NOT_OUTPUT + ["docs/datcom.md", "SOURCES.md", "FORMAT.md"])
+def test_text_that_mentions_datcom_is_not_output(data, tmp_path, text):
+    """A file that only mentions DATCOM is "not DATCOM output", never "DATCOM stopped with a runtime error"."""
+    from datcom_helpers import ROOT
+
+    if "\n" not in text:
+        path = ROOT / text if text.startswith("docs/") else data / text
+    else:
+        path = tmp_path / "notes.out"
+        path.write_text(text)
+    assert "DATCOM" in path.read_text()
+    with pytest.raises(GncsimInputError, match="not Digital DATCOM output") as err:
+        parse_output(path)
+    assert "runtime error" not in str(err.value)
+
+
+@pytest.mark.parametrize("keep", [0.3, 0.6, 0.9])
+def test_truncated_real_output_is_still_a_crash(data, keep):
+    text = (data / "rocket" / "rocket_4fin_st.out").read_text()
+    out = parse_output(text[: int(keep * len(text))])
+    assert not out.end_of_job and out.failures[0].kind == "crashed"
+    assert "runtime error" in out.failures[0].reason
+
+
+# ----------------------------------------------------------------------------- CN at α = 0
+def _with_cn_at_zero_alpha(text: str, table: int, cn: float) -> str:
+    """The output with the α = 0 CN of static table number ``table`` changed to ``cn``."""
+    lines = text.split("\n")
+    seen = -1
+    for i, ln in enumerate(lines):
+        if "CHARACTERISTICS AT ANGLE OF ATTACK AND IN SIDESLIP" in ln:
+            seen += 1
+        if seen == table and ln[:8].strip() == "0.0" and ln[0] == " ":
+            lines[i] = ln[:36] + f"{cn:8.3f}" + ln[44:]
+            return "\n".join(lines)
+    raise AssertionError("table not found")
+
+
+@pytest.mark.parametrize("table", [0, 3, 7, 11, 15])
+@pytest.mark.parametrize("cn", [-0.016, 0.001, 0.25])
+def test_non_zero_cn_at_zero_alpha_is_flagged(data, rocket, table, cn):
+    from gncsim.aero.datcom.convert import to_aero_tables
+
+    clean = parse_output(data / "rocket" / "rocket_4fin_st.out")
+    assert not any(c.zero_alpha_cn for c in clean.cases)
+    out = parse_output(_with_cn_at_zero_alpha((data / "rocket" / "rocket_4fin_st.out").read_text(), table, cn))
+    ((config, mach, alt, value),) = out.cases[0].zero_alpha_cn
+    t = out.cases[0].static[table]
+    assert (config, mach, alt) == (t.configuration, t.condition.mach, t.condition.altitude)
+    assert value == pytest.approx(cn)
+    assert any("at alpha = 0" in w and "four angles" in w for w in out.cases[0].warnings)
+    with pytest.raises(GncsimInputError, match="at least four angles"):
+        to_aero_tables([parse_output(data / "rocket" / "rocket_4fin.out"), out], rocket)
+
+
+@pytest.mark.parametrize("n", range(1, 12))
+def test_cambered_or_asymmetric_samples_are_not_flagged(data, n):
+    """The aircraft samples have camber, incidence or section data: CN at α = 0 may be anything there."""
+    out = parse_output(data / "samples" / f"ex{n}.out")
+    assert not any(c.zero_alpha_cn for c in out.cases)
+
+
+@pytest.mark.parametrize("cards, symmetric", [
+    (["DIM M", " $BODY NX=2.0, X(1)=0.0,1.0, R(1)=0.0,0.05$", "NACA-W-4-0009"], True),
+    ([" $BODY NX=2.0, X(1)=0.0,1.0, R(1)=0.0,0.05, ZU(1)=0.0,0.01$"], False),
+    (["NACA-W-4-2412"], False),
+    (["NACA-W-6-63-012"], False),
+    ([" $SYNTHS XCG=1.0, ALIW=2.0$"], False),
+    ([" $SYNTHS XCG=1.0, ZCG=-0.2$"], False),
+    ([" $WGPLNF CHRDR=0.1, TWISTA=-1.0$"], False),
+    ([" $WGSCHR TOVC=0.06$"], False),
+    ([" $SYMFLP NDELTA=1.0$"], False),
+    ([" $SYNTHS XCG=1.0, ALIW=0.0, ZCG=0.0$", "NACA-F-4-0005"], True),
+])
+def test_symmetric_cards(cards, symmetric):
+    from gncsim.aero.datcom.parser import symmetric_cards
+
+    assert symmetric_cards(cards) is symmetric
