@@ -10,6 +10,7 @@ objects, and from there into a :class:`~gncsim.flight.plant.Plant`.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +29,8 @@ from .vehicle.mass import MassModel
 from .vehicle.motor import ThrustCurve, load_thrust_curve
 from .vehicle.parachute import Parachute
 
-__all__ = ["build_geometry", "build_aero", "datcom_grid", "build_motor", "build_mass", "build_parachutes",
+__all__ = ["build_geometry", "build_aero", "datcom_grid", "datcom_tables", "locate_error", "build_motor", "build_mass",
+           "build_parachutes",
            "build_environment", "build_model", "build_plant", "load_model"]
 
 
@@ -79,24 +81,48 @@ def datcom_grid(loaded: LoadedRocket, moment_reference: float):
     return DatcomGrid(g.mach, g.altitude, g.alpha_deg, moment_reference, g.stmach, g.tsmach)
 
 
+def locate_error(loaded: LoadedRocket, exc: GncsimInputError) -> GncsimInputError:
+    """The error with the rocket file and the line of its field, when it names a field but no file."""
+    if exc.file is not None or not exc.field:
+        return exc
+    path = tuple(int(p) if p.isdigit() else p for p in re.findall(r"[^.\[\]]+", exc.field))
+    return loaded.error(exc.message, *path)
+
+
+def datcom_tables(loaded: LoadedRocket, geometry: RocketGeometry, moment_reference: float,
+                  executable: str | Path | None = None) -> AeroTables:
+    """DATCOM's own tables for a ``source: datcom`` rocket file (no drag-curve override).
+
+    Read from ``aero.tables`` when the file sets it (DATCOM is then not run),
+    else from a run of the DATCOM program (``executable``, else
+    ``GNCSIM_DATCOM``, else PATH; never from the rocket file), cached beside
+    the rocket file. Geometry DATCOM cannot take is refused naming the field
+    and its line in the rocket file.
+    """
+    from .aero.datcom import cached_tables, load_tables
+
+    cfg = loaded.config.aero
+    try:
+        if cfg.tables is not None:
+            return load_tables(loaded.resolve(cfg.tables), geometry)
+        return cached_tables(geometry, datcom_grid(loaded, moment_reference), executable, loaded.base_dir,
+                             caseid=loaded.config.name.upper()[:60])
+    except GncsimInputError as exc:
+        raise locate_error(loaded, exc) from None
+
+
 def build_aero(loaded: LoadedRocket, geometry: RocketGeometry, moment_reference: float | None = None) -> AeroTables:
     """Aerodynamic tables from the estimator or DATCOM, with the user's drag curve overriding CA.
 
-    DATCOM tables come from ``aero.tables`` when given, else from a run of the
-    DATCOM program, cached beside the rocket file and keyed by the geometry and
-    the grid. Both sources give the same :class:`AeroTables`, flown through the
-    same per-fin component model.
+    DATCOM tables come from :func:`datcom_tables`: ``aero.tables`` when
+    given, else a run of the DATCOM program, cached beside the rocket file.
+    Both sources give the same :class:`AeroTables`, flown through the same
+    per-fin component model.
     """
     cfg = loaded.config.aero
     if cfg.source == "datcom":
-        from .aero.datcom import cached_tables, load_tables
-
-        if cfg.tables is not None:
-            tables = load_tables(loaded.resolve(cfg.tables), geometry)
-        else:
-            exe = loaded.resolve(cfg.executable) if cfg.executable else None
-            xcg = moment_reference if moment_reference is not None else 0.5 * geometry.length
-            tables = cached_tables(geometry, datcom_grid(loaded, xcg), exe, loaded.base_dir)
+        xcg = moment_reference if moment_reference is not None else 0.5 * geometry.length
+        tables = datcom_tables(loaded, geometry, xcg)
     else:
         from .aero.estimator import default_mach_grid, estimate_tables
 

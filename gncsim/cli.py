@@ -131,7 +131,8 @@ def datcom(
     rocket: Optional[Path] = typer.Argument(None, help="Rocket file to write a DATCOM deck for."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Write the deck (for005) here instead of stdout."),
     run: bool = typer.Option(False, "--run", help="Run DATCOM on the deck and print the tables it gives (cached)."),
-    exe: Optional[Path] = typer.Option(None, "--exe", help="DATCOM executable (default: rocket file, $GNCSIM_DATCOM, PATH)."),
+    exe: Optional[Path] = typer.Option(None, "--exe", help="DATCOM executable (default: $GNCSIM_DATCOM, then PATH; "
+                                                            "never the rocket file)."),
     parse: Optional[Path] = typer.Option(None, "--parse", help="Parse a DATCOM output file (for006/datcom.out) instead."),
     csv_dir: Optional[Path] = typer.Option(None, "--csv", help="With --parse: write the tables as CSV files to this folder."),
     as_json: bool = typer.Option(False, "--json", help="With --parse: print the parsed output as JSON."),
@@ -146,6 +147,9 @@ def datcom(
             if not parse.is_file():
                 raise GncsimInputError("DATCOM output file not found", file=parse)
             out = parse_output(parse)
+            for case in out.cases:
+                for warning in case.warnings:
+                    typer.echo(f"warning: {parse}: DATCOM case {case.index}: {warning}", err=True)
             if csv_dir is not None:
                 for p in write_csv(out, csv_dir):
                     typer.echo(f"wrote {p}", err=as_json)
@@ -163,24 +167,33 @@ def datcom(
             return
         if rocket is None:
             raise GncsimInputError("give a rocket file, or --parse OUTPUT")
-        from .aero.datcom import cached_tables, write_deck
-        from .build import build_geometry, build_mass, datcom_grid
+        from .aero.datcom import write_deck
+        from .build import build_geometry, build_mass, datcom_grid, datcom_tables, locate_error
         from .config.loader import load_rocket_file
 
         loaded = load_rocket_file(rocket)
         geometry = build_geometry(loaded.config)
         grid = datcom_grid(loaded, build_mass(loaded).dry_cg)
-        deck = write_deck(geometry, grid.mach, grid.altitude, grid.alpha_deg, grid.xcg, caseid=loaded.config.name.upper()[:60],
-                          stmach=grid.stmach, tsmach=grid.tsmach)
+        try:
+            deck = write_deck(geometry, grid.mach, grid.altitude, grid.alpha_deg, grid.xcg,
+                              caseid=loaded.config.name.upper()[:60], stmach=grid.stmach, tsmach=grid.tsmach)
+        except GncsimInputError as exc:
+            raise locate_error(loaded, exc) from None
         if output is not None:
             output.write_text(deck)
             typer.echo(f"wrote {output}", err=run and as_json)
         elif not run:
             sys.stdout.write(deck)
         if run:
-            cfg_exe = loaded.resolve(loaded.config.aero.executable) if loaded.config.aero.executable else None
-            tables = cached_tables(geometry, grid, exe or cfg_exe, loaded.base_dir)
-            typer.echo(_aero_table_text(tables, f"DATCOM tables for {loaded.config.name} (moment reference {grid.xcg:.3f} m)"))
+            tables = datcom_tables(loaded, geometry, grid.xcg, exe)
+            if loaded.config.aero.tables is not None:
+                origin = f"read from aero.tables {loaded.resolve(loaded.config.aero.tables)}; DATCOM not run"
+            else:
+                cache = tables.notes.get("datcom", {}).get("cache", {})
+                origin = (f"moment reference {grid.xcg:.3f} m; {'from the cache' if cache.get('hit') else 'run now'}: "
+                          f"{cache.get('file', '?')}")
+            typer.echo(_aero_table_text(tables, f"DATCOM tables for {loaded.config.name} ({origin}). CP: DATCOM's, "
+                                                "at the first α > 0 (docs/datcom.md)"))
     except GncsimInputError as exc:
         _fail_input(exc)
 

@@ -13,6 +13,8 @@ import datetime as _dt
 from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic.json_schema import SkipJsonSchema
+from pydantic_core import PydanticCustomError
 
 from ..dispersion.config import DispersionsConfig
 
@@ -238,6 +240,10 @@ class DatcomGridConfig(_Strict):
     tsmach: Annotated[float, Field(ge=1.01, le=1.4)] = Field(1.05, description="Lower Mach of DATCOM's supersonic methods.")
 
 
+#: Default of a key that must not appear in a rocket file (told apart from an explicit `null`).
+_NOT_GIVEN = object()
+
+
 class AeroConfig(_Strict):
     """Aerodynamic coefficients."""
 
@@ -246,10 +252,23 @@ class AeroConfig(_Strict):
                                  "'datcom': USAF Digital DATCOM tables, read from `tables` or made by running DATCOM.")
     tables: str | None = Field(None, description="DATCOM: a DATCOM output file (for006/datcom.out) or a gncsim table "
                                                  "file (.json) to read instead of running DATCOM.")
-    executable: str | None = Field(None, description="DATCOM: the program to run (default: $GNCSIM_DATCOM, then PATH).")
+    # Not a setting: a rocket file must never choose a program to run. The key is refused with its line
+    # (the DATCOM program comes from `gncsim datcom --exe`, GNCSIM_DATCOM or PATH; docs/datcom.md).
+    executable: SkipJsonSchema[None] = Field(_NOT_GIVEN, exclude=True)
     grid: DatcomGridConfig = DatcomGridConfig()
     drag_curve: DragCurveConfig | None = None
     mach_max: Positive = Field(3.0, description="Highest Mach number of the estimator's tables.")
+
+    @field_validator("executable", mode="before")
+    @classmethod
+    def _no_program_from_a_rocket_file(cls, value):
+        if value is _NOT_GIVEN:
+            return None
+        raise PydanticCustomError(
+            "program_in_rocket_file",
+            "a rocket file cannot name a program to run (it is data that teams share): remove this key. gncsim "
+            "takes the DATCOM executable only from `gncsim datcom --exe PATH`, the GNCSIM_DATCOM environment "
+            "variable or PATH (docs/datcom.md)")
 
 
 # ======================================================================== simulation

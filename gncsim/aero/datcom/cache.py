@@ -1,11 +1,14 @@
-"""Cached DATCOM tables: run once per geometry and grid, reuse afterwards.
+"""Cached DATCOM tables: run once per geometry, grid and program, reuse afterwards.
 
-:func:`cached_tables` writes the deck, runs DATCOM, converts the output and
-stores the resulting :class:`~gncsim.aero.tables.AeroTables` as JSON in
-``cache_dir`` (normally the folder of the rocket file). The file name holds a
-SHA-256 key of the geometry, the grid, the deck text and this format's
-version, so any change of the rocket or of the grid gives a new key and a
-stale table is never reused. :func:`tables_to_dict`/:func:`tables_from_dict`
+:func:`cached_tables` writes the deck (refusing geometry DATCOM cannot take),
+then finds the DATCOM executable (no executable, no tables: a cache file never
+stands in for a missing program), and only then reuses the cache file whose key matches, or runs DATCOM, converts
+the output and stores the resulting :class:`~gncsim.aero.tables.AeroTables` as
+JSON in ``cache_dir`` (normally the folder of the rocket file, as
+``.gncsim-datcom-<key>.json``; the repository's ``.gitignore`` lists them). The
+key is a SHA-256 hash of the geometry, the grid, the deck text, the program
+file's own SHA-256 and this format's version, so a changed rocket, grid or
+DATCOM build gives a new key and a stale table is never reused. :func:`tables_to_dict`/:func:`tables_from_dict`
 are the JSON form; :func:`load_tables` reads either such a JSON file or a
 DATCOM output file (``aero: {source: datcom, tables: FILE}``).
 """
@@ -22,15 +25,16 @@ import numpy as np
 from gncsim.aero.datcom.convert import to_aero_tables
 from gncsim.aero.datcom.deck import DatcomGrid, write_deck
 from gncsim.aero.datcom.parser import parse_output
-from gncsim.aero.datcom.runner import run_datcom
+from gncsim.aero.datcom.runner import find_executable, run_datcom
 from gncsim.aero.tables import AeroTables
 from gncsim.errors import GncsimInputError
 from gncsim.vehicle.geometry import RocketGeometry
 
-__all__ = ["CACHE_VERSION", "cache_key", "cached_tables", "tables_to_dict", "tables_from_dict", "load_tables"]
+__all__ = ["CACHE_VERSION", "cache_key", "program_digest", "cached_tables", "tables_to_dict", "tables_from_dict",
+           "load_tables"]
 
 #: Bumped whenever the conversion changes, so that old cache files are not reused.
-CACHE_VERSION = 1
+CACHE_VERSION = 2
 
 _ARRAYS = ("mach", "alpha", "body_cn", "body_xcp", "fin_cn", "fin_xcp", "fin_rcp", "ca_power_off", "ca_power_on")
 
@@ -41,11 +45,24 @@ def _geometry_dict(geometry: RocketGeometry) -> dict:
     return d
 
 
-def cache_key(geometry: RocketGeometry, grid: DatcomGrid, deck: str = "") -> str:
-    """SHA-256 hex digest of the geometry, the grid, the deck text and :data:`CACHE_VERSION`."""
+def cache_key(geometry: RocketGeometry, grid: DatcomGrid, deck: str = "", program: str = "") -> str:
+    """SHA-256 hex digest of the geometry, the grid, the deck text, the program's digest
+    (:func:`program_digest`) and :data:`CACHE_VERSION`."""
     blob = json.dumps({"v": CACHE_VERSION, "geometry": _geometry_dict(geometry), "grid": grid.as_dict(),
-                       "deck": deck}, sort_keys=True, default=float)
+                       "deck": deck, "program": program}, sort_keys=True, default=float)
     return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def program_digest(executable: str | Path) -> str:
+    """SHA-256 hex digest of the DATCOM program file (a rebuilt program gives a new cache key)."""
+    h = hashlib.sha256()
+    try:
+        with open(executable, "rb") as fh:
+            for block in iter(lambda: fh.read(1 << 20), b""):
+                h.update(block)
+    except OSError as exc:
+        raise GncsimInputError(f"cannot read the DATCOM executable: {exc.strerror}", file=executable) from None
+    return h.hexdigest()
 
 
 def tables_to_dict(tables: AeroTables) -> dict:
@@ -95,7 +112,8 @@ def cached_tables(
     grid : DatcomGrid
         Mach, altitude and α grid, moment reference and STMACH/TSMACH.
     executable : str, Path or None
-        DATCOM program (None: ``GNCSIM_DATCOM``, then PATH).
+        DATCOM program (``--exe``; None: ``GNCSIM_DATCOM``, then PATH). It is
+        looked up before the cache is read.
     cache_dir : str or Path
         Folder of the cache files (the rocket file's folder).
     timeout : float
@@ -111,11 +129,13 @@ def cached_tables(
     Raises
     ------
     GncsimInputError
-        Geometry DATCOM cannot take, no executable, or a failed DATCOM case.
+        Geometry DATCOM cannot take (checked first), no executable (checked
+        before the cache), or a failed DATCOM case.
     """
     deck = write_deck(geometry, grid.mach, grid.altitude, grid.alpha_deg, grid.xcg, caseid=caseid,
                       stmach=grid.stmach, tsmach=grid.tsmach)
-    key = cache_key(geometry, grid, deck)
+    exe = find_executable(executable)
+    key = cache_key(geometry, grid, deck, program_digest(exe))
     folder = Path(cache_dir)
     path = folder / f".gncsim-datcom-{key[:20]}.json"
     if path.is_file():
@@ -127,7 +147,7 @@ def cached_tables(
             tables = tables_from_dict(stored["tables"], file=path)
             tables.notes.setdefault("datcom", {})["cache"] = {"file": str(path), "hit": True}
             return tables
-    text = run_datcom(deck, executable, timeout=timeout)
+    text = run_datcom(deck, exe, timeout=timeout)
     output = parse_output(text)
     tables = to_aero_tables(output, geometry, altitude=grid.altitude[0])
     folder.mkdir(parents=True, exist_ok=True)

@@ -1,9 +1,13 @@
 """Running a Digital DATCOM executable on a deck.
 
 gncsim never ships DATCOM; it runs one the user has. The executable is the
-one named by the caller (command line or rocket file), else the environment
+one the caller names (``gncsim datcom --exe PATH``), else the environment
 variable ``GNCSIM_DATCOM``, else the first of :data:`EXECUTABLE_NAMES` on
-``PATH``.
+``PATH``. A rocket file never chooses the program: rocket files are data that
+teams share, and running a program one names would let a shared file run
+anything.
+
+The build that is known to work is in :data:`BUILD_RECIPE`.
 
 Builds differ in how they are invoked (``tests/data/datcom/FORMAT.md`` §0):
 the PDAS build reads the input *file name* from stdin and writes
@@ -27,7 +31,8 @@ from pathlib import Path
 
 from gncsim.errors import GncsimInputError
 
-__all__ = ["ENV_VAR", "EXECUTABLE_NAMES", "OUTPUT_NAMES", "INPUT_NAME", "find_executable", "run_datcom"]
+__all__ = ["ENV_VAR", "EXECUTABLE_NAMES", "OUTPUT_NAMES", "INPUT_NAME", "BUILD_RECIPE", "find_executable",
+           "run_datcom"]
 
 #: Environment variable naming the DATCOM executable.
 ENV_VAR = "GNCSIM_DATCOM"
@@ -38,11 +43,16 @@ OUTPUT_NAMES = ("datcom.out", "output.dat", "for006.dat")
 #: Name the deck is written under in the run directory.
 INPUT_NAME = "for005.dat"
 
+#: The command that compiles the public-domain PDAS ``datcom.f`` (GNU Fortran 12) into a program that
+#: reproduces the sample problems. ``-std=legacy`` alone prints false ``** ERROR ** 1*F`` markers in the
+#: card echo, and ``-std=legacy -O2`` gives a program that crashes (segmentation fault).
+BUILD_RECIPE = "gfortran -std=legacy -fno-automatic datcom.f -o datcom"
+
 _HOW_TO_GET = (
-    "Digital DATCOM is not installed with gncsim. Build the public-domain PDAS Digital DATCOM "
-    "(single Fortran file datcom.f) with gfortran, e.g. 'gfortran -O2 -o datcom datcom.f', "
-    f"and point {ENV_VAR} at the executable (or put it on PATH as 'datcom', or give its path with "
-    "--exe / aero.executable). Or use the built-in estimator: aero: {source: estimator}"
+    "Digital DATCOM is not installed with gncsim. Build the public-domain PDAS Digital DATCOM (the single "
+    f"Fortran file datcom.f) with '{BUILD_RECIPE}' (not -O2: that build crashes; without -fno-automatic it "
+    f"prints false error markers), then set {ENV_VAR}=/path/to/datcom, put it on PATH as 'datcom', or pass "
+    "--exe PATH (a rocket file cannot name the program). Or use the built-in estimator: aero: {source: estimator}"
 )
 
 
@@ -52,7 +62,8 @@ def find_executable(executable: str | Path | None = None) -> Path:
     Parameters
     ----------
     executable : str or Path, optional
-        Explicit path or command name; takes precedence over the environment.
+        Explicit path or command name (``--exe``); takes precedence over the
+        environment. Never taken from a rocket file.
 
     Returns
     -------
@@ -66,7 +77,7 @@ def find_executable(executable: str | Path | None = None) -> Path:
         message says how to get DATCOM, or to use the built-in estimator.
     """
     if executable is not None and str(executable).strip():
-        return _check(str(executable), "the given DATCOM executable")
+        return _check(str(executable), "the DATCOM executable given with --exe")
     env = os.environ.get(ENV_VAR, "").strip()
     if env:
         return _check(env, f"{ENV_VAR}")
@@ -74,7 +85,8 @@ def find_executable(executable: str | Path | None = None) -> Path:
         found = shutil.which(name)
         if found:
             return Path(found)
-    raise GncsimInputError("no DATCOM executable found. " + _HOW_TO_GET, field="aero.executable")
+    raise GncsimInputError(f"no DATCOM executable found ({ENV_VAR} is not set and none of "
+                           f"{', '.join(EXECUTABLE_NAMES)} is on PATH). " + _HOW_TO_GET)
 
 
 def _check(name: str, what: str) -> Path:
@@ -84,9 +96,9 @@ def _check(name: str, what: str) -> Path:
         if found:
             return Path(found)
     if not path.is_file():
-        raise GncsimInputError(f"{what} '{name}' does not exist. " + _HOW_TO_GET, field="aero.executable")
+        raise GncsimInputError(f"{what} '{name}' does not exist. " + _HOW_TO_GET)
     if not os.access(path, os.X_OK):
-        raise GncsimInputError(f"{what} '{name}' is not executable (chmod +x it)", field="aero.executable")
+        raise GncsimInputError(f"{what} '{name}' is not executable (chmod +x it)")
     return path.resolve()
 
 
@@ -125,10 +137,9 @@ def run_datcom(deck: str, executable: str | Path | None = None, *, timeout: floa
                 timeout=timeout, check=False,
             )
         except subprocess.TimeoutExpired:
-            raise GncsimInputError(f"DATCOM ({exe}) did not finish within {timeout:g} s", field="aero.executable") \
-                from None
+            raise GncsimInputError(f"DATCOM ({exe}) did not finish within {timeout:g} s") from None
         except OSError as exc:
-            raise GncsimInputError(f"cannot run DATCOM ({exe}): {exc.strerror}", field="aero.executable") from None
+            raise GncsimInputError(f"cannot run DATCOM ({exe}): {exc.strerror}") from None
         for name in OUTPUT_NAMES:
             out = run_dir / name
             if out.is_file() and out.stat().st_size > 0:
@@ -136,6 +147,5 @@ def run_datcom(deck: str, executable: str | Path | None = None, *, timeout: floa
         console = (proc.stdout + proc.stderr).strip().splitlines()[-8:]
         raise GncsimInputError(
             f"DATCOM ({exe}) wrote none of {', '.join(OUTPUT_NAMES)} (exit status {proc.returncode}); "
-            "console: " + " | ".join(console),
-            field="aero.executable",
+            "console: " + " | ".join(console)
         )
