@@ -36,8 +36,8 @@ and the fins' own α = 0 slopes instead would put the small-α CP up to 1.5
 calibres aft of DATCOM's printed CP above Mach 1 (the body's α = 0 slope comes
 without the cross-flow lift that its α₁ CP includes). The price is the split
 between body and fins at α → 0, which is that of α₁: above Mach 1 the fins
-carry up to about 13 % less of the slope than DATCOM's α = 0 build-up implies
-(Calisto at Mach 2), the body correspondingly more.
+carry less of the slope than DATCOM's α = 0 build-up implies (Calisto: 13 %
+less at Mach 2, 18 % at Mach 3), the body correspondingly more.
 
 Transonic rows
 --------------
