@@ -29,9 +29,8 @@ from .vehicle.mass import MassModel
 from .vehicle.motor import ThrustCurve, load_thrust_curve
 from .vehicle.parachute import Parachute
 
-__all__ = ["build_geometry", "build_aero", "datcom_grid", "datcom_tables", "locate_error", "build_motor", "build_mass",
-           "build_parachutes",
-           "build_environment", "build_model", "build_plant", "load_model"]
+__all__ = ["build_geometry", "build_aero", "datcom_grid", "build_motor", "build_mass", "build_parachutes",
+           "datcom_tables", "locate_error", "build_environment", "build_model", "build_plant", "load_model"]
 
 
 def build_geometry(cfg: RocketFile) -> RocketGeometry:

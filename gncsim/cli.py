@@ -179,13 +179,14 @@ def datcom(
                               caseid=loaded.config.name.upper()[:60], stmach=grid.stmach, tsmach=grid.tsmach)
         except GncsimInputError as exc:
             raise locate_error(loaded, exc) from None
+        # with --run, DATCOM's tables first: a failed run leaves no deck file behind
+        tables = datcom_tables(loaded, geometry, grid.xcg, exe) if run else None
         if output is not None:
             output.write_text(deck)
             typer.echo(f"wrote {output}", err=run and as_json)
         elif not run:
             sys.stdout.write(deck)
         if run:
-            tables = datcom_tables(loaded, geometry, grid.xcg, exe)
             if loaded.config.aero.tables is not None:
                 origin = f"read from aero.tables {loaded.resolve(loaded.config.aero.tables)}; DATCOM not run"
             else:

@@ -235,7 +235,8 @@ class DatcomGridConfig(_Strict):
     altitude: list[float] = Field(default_factory=lambda: [0.0, 1000.0, 3000.0],
                                   description="Altitudes above sea level (standard atmosphere), m.")
     alpha_deg: list[float] = Field(default_factory=lambda: [0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 15.0, 20.0],
-                                   description="Angles of attack, degrees, ascending from 0.")
+                                   description="Angles of attack, degrees, ascending from 0. Every DATCOM case gets "
+                                               "at least four: a shorter list is continued with its last step.")
     stmach: Annotated[float, Field(ge=0.6, le=0.99)] = Field(0.95, description="Upper Mach of DATCOM's subsonic methods.")
     tsmach: Annotated[float, Field(ge=1.01, le=1.4)] = Field(1.05, description="Lower Mach of DATCOM's supersonic methods.")
 

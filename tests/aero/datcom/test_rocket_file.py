@@ -201,3 +201,13 @@ def test_parse_prints_the_zero_alpha_warning(tmp_path):
     result = _invoke(["datcom", "--parse", text])
     assert result.exit_code == 2 and "not Digital DATCOM output" in result.stderr
     assert "runtime error" not in result.stderr
+
+
+def test_failed_run_leaves_no_deck_file(tmp_path, fake_datcom, no_datcom):
+    path = _rocket(tmp_path)
+    deck = tmp_path / "for005.dat"
+    result = _invoke(["datcom", path, "--run", "-o", deck], env=no_datcom)
+    assert result.exit_code == 2 and not deck.exists()
+    exe, _ = fake_datcom
+    assert _invoke(["datcom", path, "--run", "-o", deck], env={"GNCSIM_DATCOM": str(exe)}).exit_code == 0
+    assert "NEXT CASE" in deck.read_text()
