@@ -254,7 +254,8 @@ def body_stations(geometry: RocketGeometry, n_nose: int = 10) -> tuple[list[floa
     Raises
     ------
     GncsimInputError
-        More than 20 stations are needed.
+        More than 20 stations are needed, or a radius aft of the nose tip is
+        not positive (``field="body"``; never for a valid geometry).
     """
     length = geometry.length
     L = geometry.nose.length
