@@ -114,8 +114,9 @@ def output_to_dict(output: DatcomOutput) -> dict:
     -------
     dict
         ``{"source", "end_of_job", "cases": [{"index", "caseid", "status",
-        "failure", "warnings", "static": [...], "dynamic": [...],
-        "body_properties": [...]}]}``. Each table gives ``columns`` (name →
+        "failure", "warnings", "zero_alpha_cn", "static": [...], "dynamic": [...],
+        "body_properties": [...]}]}``; ``zero_alpha_cn`` lists the tables of a
+        symmetric configuration that print CN ≠ 0 at α = 0. Each table gives ``columns`` (name →
         list of numbers or ``None``) and ``flags`` (name → list of ``""``,
         ``"blank"`` or the printed token).
     """
@@ -128,6 +129,8 @@ def output_to_dict(output: DatcomOutput) -> dict:
             "status": "ok" if f is None else "failed",
             "failure": None if f is None else {"kind": f.kind, "reason": f.reason, "card": f.card},
             "warnings": list(c.warnings),
+            "zero_alpha_cn": [{"configuration": cfg, "mach": m, "altitude": h, "cn": cn}
+                              for cfg, m, h, cn in c.zero_alpha_cn],
             "static": [_table_dict(t) for t in c.static],
             "dynamic": [_table_dict(t) for t in c.dynamic],
             "body_properties": [

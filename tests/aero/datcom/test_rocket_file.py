@@ -6,6 +6,7 @@ is used only once a program is found; ``--run`` honours ``aero.tables``.
 
 from __future__ import annotations
 
+import json
 import lzma
 import re
 import stat
@@ -196,6 +197,9 @@ def test_parse_prints_the_zero_alpha_warning(tmp_path):
     result = _invoke(["datcom", "--parse", bad])
     assert result.exit_code == 0
     assert "warning:" in result.stderr and "CN = -0.016 at alpha = 0" in result.stderr
+    as_json = _invoke(["datcom", "--parse", bad, "--json"])
+    flagged = json.loads(as_json.stdout)["cases"][0]["zero_alpha_cn"]
+    assert as_json.exit_code == 0 and [f["cn"] for f in flagged] == [-0.016]
     text = tmp_path / "notes.out"
     text.write_text("These are my DATCOM notes.\nDATCOM is great.\n")
     result = _invoke(["datcom", "--parse", text])
