@@ -13,6 +13,8 @@ import datetime as _dt
 from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic.json_schema import SkipJsonSchema
+from pydantic_core import PydanticCustomError
 
 from ..dispersion.config import DispersionsConfig
 
@@ -233,9 +235,14 @@ class DatcomGridConfig(_Strict):
     altitude: list[float] = Field(default_factory=lambda: [0.0, 1000.0, 3000.0],
                                   description="Altitudes above sea level (standard atmosphere), m.")
     alpha_deg: list[float] = Field(default_factory=lambda: [0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 15.0, 20.0],
-                                   description="Angles of attack, degrees, ascending from 0.")
+                                   description="Angles of attack, degrees, ascending from 0. Every DATCOM case gets "
+                                               "at least four: a shorter list is continued with its last step.")
     stmach: Annotated[float, Field(ge=0.6, le=0.99)] = Field(0.95, description="Upper Mach of DATCOM's subsonic methods.")
     tsmach: Annotated[float, Field(ge=1.01, le=1.4)] = Field(1.05, description="Lower Mach of DATCOM's supersonic methods.")
+
+
+#: Default of a key that must not appear in a rocket file (told apart from an explicit `null`).
+_NOT_GIVEN = object()
 
 
 class AeroConfig(_Strict):
@@ -246,10 +253,23 @@ class AeroConfig(_Strict):
                                  "'datcom': USAF Digital DATCOM tables, read from `tables` or made by running DATCOM.")
     tables: str | None = Field(None, description="DATCOM: a DATCOM output file (for006/datcom.out) or a gncsim table "
                                                  "file (.json) to read instead of running DATCOM.")
-    executable: str | None = Field(None, description="DATCOM: the program to run (default: $GNCSIM_DATCOM, then PATH).")
+    # Not a setting: a rocket file must never choose a program to run. The key is refused with its line
+    # (the DATCOM program comes from `gncsim datcom --exe`, GNCSIM_DATCOM or PATH; docs/datcom.md).
+    executable: SkipJsonSchema[None] = Field(_NOT_GIVEN, exclude=True)
     grid: DatcomGridConfig = DatcomGridConfig()
     drag_curve: DragCurveConfig | None = None
     mach_max: Positive = Field(3.0, description="Highest Mach number of the estimator's tables.")
+
+    @field_validator("executable", mode="before")
+    @classmethod
+    def _no_program_from_a_rocket_file(cls, value):
+        if value is _NOT_GIVEN:
+            return None
+        raise PydanticCustomError(
+            "program_in_rocket_file",
+            "a rocket file cannot name a program to run (it is data that teams share): remove this key. gncsim "
+            "takes the DATCOM executable only from `gncsim datcom --exe PATH`, the GNCSIM_DATCOM environment "
+            "variable or PATH (docs/datcom.md)")
 
 
 # ======================================================================== simulation
