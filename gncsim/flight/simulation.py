@@ -5,38 +5,22 @@ flights) from ignition to landing. Without flight software the plant runs
 in one compiled call. With it, the loop advances every flight to the next
 sample instant of any component, then runs the components that are due,
 vectorised over the batch: sensors, navigation, controller, actuators
-(paper Fig. 1, section VI.A). Fin deflections are held between samples.
+(paper Fig. 1, section VI.A). The plant's inputs (fin deflections and the
+actuator force and moment) are held between samples.
 """
 
 from __future__ import annotations
-
-import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from ..dynamics import kernel as K
 from ..dynamics import layout as L
-from ..gnc.interfaces import FlightSoftware, TruthNavigation, TruthSample
+from ..gnc.software import FlightSoftware
 from .log import BatchResult
 from .plant import Plant
+from .truth import truth_sample
 
-__all__ = ["simulate", "truth_sample"]
-
-
-def truth_sample(plant: Plant, t: float, states: np.ndarray, phases: np.ndarray, aux: np.ndarray,
-                 deltas: np.ndarray) -> TruthSample:
-    """The truth the flight software sees at ``t`` (inertial acceleration from the plant)."""
-    n = states.shape[0]
-    acc = np.zeros((n, 3))
-    dx = np.empty(L.N_STATE)
-    diag = np.empty(K.N_DIAG)
-    turb_grid, turb = plant.turb
-    for i in range(n):
-        K.derivatives(t, states[i], int(phases[i]), aux[i, K.A_CDA], plant.params[i], plant.aero, plant.fins,
-                      plant.motor, plant.env, turb_grid, turb[i], deltas[i], dx, diag)
-        acc[i] = diag[K.D_AX], diag[K.D_AY], diag[K.D_AZ]
-    return TruthSample(t, states.copy(), phases.copy(), acc)
+__all__ = ["simulate"]
 
 
 def _rows_needed(plant: Plant, log_interval: float) -> int:
@@ -79,6 +63,7 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
     states, phases, aux, events = plant.initial_state()
     n = plant.n
     deltas = np.zeros((n, max(plant.n_fins, 1)))
+    actuator_fm = np.zeros((n, 6))
     if log_interval is None:
         log_interval = plant.model.settings.log_interval
     rows = _rows_needed(plant, log_interval) if log else 0
@@ -90,42 +75,22 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
         return K.advance(t_target, states, phases, aux, events, plant.params, plant.aero, plant.fins, plant.motor,
                          plant.env, plant.turb, deltas, logbuf, log_n, float(log_interval))
 
-    if software.is_passive and isinstance(software.navigation, TruthNavigation):
+    if software.is_passive:
         run_to(t_stop)
     else:
-        comps = software.components()
-        periods = [1.0 / c.rate_hz for _, c in comps]
-        counts = [0] * len(comps)
-        estimate = None
-        commands = None
-        measurements: dict[str, np.ndarray] = {}
+        loop = software.start(n)
         t = 0.0
         while True:
-            due = [k for k in range(len(comps)) if counts[k] * periods[k] <= t + 1e-9]
-            if due:
-                truth = truth_sample(plant, t, states, phases, aux, deltas)
-                for k in due:
-                    name, comp = comps[k]
-                    counts[k] += 1
-                    if name.startswith("sensor:"):
-                        measurements[name[7:]] = comp.measure(truth)
-                        out = measurements[name[7:]]
-                    elif name == "navigation":
-                        estimate = comp.update(t, measurements, truth)
-                        out = estimate
-                    elif name == "controller":
-                        commands = comp.command(t, estimate if estimate is not None else truth.state)
-                        out = commands
-                    else:
-                        cmd = commands if commands is not None else np.zeros((n, plant.n_fins))
-                        deltas[:, :plant.n_fins] = comp.deflections(t, cmd)
-                        # no deflection once a flight is under its parachute or down
-                        deltas[phases >= L.DESCENT] = 0.0
-                        out = deltas.copy()
-                    if software.record:
-                        software.records.setdefault(name, []).append((t, np.array(out, copy=True)))
-            t_next = min(counts[k] * periods[k] for k in range(len(comps)))
-            t_next = min(t_next, t_stop)
+            ran = software.step(loop, t, lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm))
+            if ran and software.acts_on_plant:
+                delta, fm = software.plant_inputs(loop, n, plant.n_fins)
+                # nothing acts once a flight is under its parachute or down
+                off = phases >= L.DESCENT
+                delta[off] = 0.0
+                fm[off] = 0.0
+                deltas[:] = delta
+                actuator_fm[:] = fm
+            t_next = min(software.next_time(loop), t_stop)
             running = run_to(t_next)
             t = t_next
             if running == 0 or t >= t_stop - 1e-12:

@@ -1,0 +1,32 @@
+"""Registries of flight-software block types: sensors, navigation, controllers and actuators.
+
+Each registry maps a type name (what a rocket file writes as ``type:``) to a
+block class whose constructor is ``(name: str, rate_hz: float, **params)``
+and which has the :class:`~gncsim.gnc.blocks.Block` interface (``inputs``,
+``outputs``, ``step``). A team's own block is reached by its Python path,
+``"package.module:Class"`` (see :mod:`gncsim.registry`).
+"""
+
+from __future__ import annotations
+
+from ..registry import Registry
+from .blocks import FixedDeflection, IdealFinActuator, TruthNavigation
+
+__all__ = ["SENSORS", "NAVIGATION", "CONTROLLERS", "ACTUATORS", "BLOCK_SIGNATURE"]
+
+#: The constructor signature every block type has.
+BLOCK_SIGNATURE = "(name: str, rate_hz: float, **params) -> Block"
+_INTERFACE = ("inputs", "outputs", "step")
+
+#: Sensor types (IMU, magnetometer, GPS, barometer, ...).
+SENSORS = Registry("sensor type", BLOCK_SIGNATURE, _INTERFACE)
+#: Navigation types (``truth``, EKF, ...).
+NAVIGATION = Registry("navigation type", BLOCK_SIGNATURE, _INTERFACE)
+#: Controller types (``fixed``, PID, LQR, ...).
+CONTROLLERS = Registry("controller type", BLOCK_SIGNATURE, _INTERFACE)
+#: Actuator types (``ideal_fins``, servos, TVC, reaction wheel, RCS, ...).
+ACTUATORS = Registry("actuator type", BLOCK_SIGNATURE, _INTERFACE)
+
+NAVIGATION.register("truth", TruthNavigation)
+CONTROLLERS.register("fixed", FixedDeflection)
+ACTUATORS.register("ideal_fins", IdealFinActuator)

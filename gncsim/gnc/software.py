@@ -1,0 +1,262 @@
+"""The flight-software loop: blocks wired by their message types and run at their own rates.
+
+:class:`FlightSoftware` takes a set of :class:`~gncsim.gnc.blocks.Block`\\ s and
+wires them when it is built: every input port is connected to the one block
+that produces its message type (or to the block named in ``sources`` when
+several do; the plant produces :class:`~gncsim.flight.truth.PlantTruth`). A
+port nobody produces, an ambiguous port or a cycle is refused with a message
+that names the block and the port, so a controller that needs an estimate
+gets one, or the loop is not built. The blocks then run in dependency order
+(sensors → navigation → controller → actuators, paper Fig. 1).
+
+:meth:`FlightSoftware.wiring` prints the graph with its rates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..flight.truth import PlantTruth
+from .blocks import Block, Schedule
+from .messages import PLANT_INPUTS, BodyForceMoment, FinDeflections, Message
+
+__all__ = ["FlightSoftware", "WiringError", "Connection"]
+
+_KIND_ORDER = {"sensor": 0, "navigation": 1, "controller": 2, "actuator": 3}
+PLANT = "plant"
+
+
+class WiringError(ValueError):
+    """The blocks cannot be wired: an input nobody produces, an ambiguous input, a cycle or a duplicate name."""
+
+
+@dataclass(frozen=True)
+class Connection:
+    """One wire: ``producer.output`` → ``consumer.input``, carrying ``message`` (a message type)."""
+
+    producer: str
+    output: str
+    consumer: str
+    input: str
+    message: type
+
+
+@dataclass
+class FlightSoftware:
+    """The discrete-time loop of sensors, navigation, controllers and actuators.
+
+    Parameters
+    ----------
+    blocks : list of Block
+        The blocks, in any order (they are sorted by their dependencies).
+    record : bool
+        Keep every message each block produced in :attr:`records`.
+
+    Attributes
+    ----------
+    connections : list of Connection
+        The wiring, made when the loop is built.
+    order : list of Block
+        Execution order at a sample instant.
+    records : dict
+        ``{block name: [(t, {port: message}), ...]}`` when ``record`` is set.
+
+    Raises
+    ------
+    WiringError
+        If an input has no producer, or several and no ``sources`` entry picks one, if the blocks form a
+        cycle, or if two blocks share a name.
+
+    Examples
+    --------
+    >>> from gncsim.gnc.blocks import FixedDeflection, IdealFinActuator
+    >>> sw = FlightSoftware([FixedDeflection(deflections=[0.01] * 4), IdealFinActuator(n_fins=4)])
+    >>> print(sw.wiring())
+    controller (controller) @ 50 Hz: -> command: ControlCommand -> actuator
+    actuator (actuator) @ 100 Hz: command <- controller.command; -> deflections: FinDeflections -> plant
+    """
+
+    blocks: list = field(default_factory=list)
+    record: bool = True
+    records: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.blocks = list(self.blocks)
+        self.connections: list[Connection] = []
+        self.order: list[Block] = []
+        self._wire()
+
+    # ------------------------------------------------------------------ wiring
+    def _wire(self) -> None:
+        names = [b.name for b in self.blocks]
+        dup = {n for n in names if names.count(n) > 1}
+        if dup:
+            raise WiringError(f"two flight-software blocks are named {sorted(dup)[0]!r}: names must be unique")
+        if PLANT in names:
+            raise WiringError(f"{PLANT!r} is the plant's name; choose another block name")
+        for b in self.blocks:
+            for attr in ("inputs", "outputs", "step", "rate_hz", "name"):
+                if not hasattr(b, attr):
+                    raise WiringError(f"block {getattr(b, 'name', b)!r} lacks {attr!r} (see gncsim.gnc.blocks.Block)")
+            Schedule(b.rate_hz)
+        producers: dict[type, list[tuple[str, str]]] = {PlantTruth: [(PLANT, "truth")]}
+        for b in self.blocks:
+            for port, mtype in b.outputs.items():
+                producers.setdefault(mtype, []).append((b.name, port))
+        deps: dict[str, set[str]] = {b.name: set() for b in self.blocks}
+        for b in self.blocks:
+            for port, mtype in b.inputs.items():
+                cands = [(p, o) for p, o in self._producers_of(producers, mtype) if p != b.name]
+                wanted = getattr(b, "sources", {}).get(port)
+                if wanted is not None:
+                    cands = [(p, o) for p, o in cands if p == wanted]
+                    if not cands:
+                        raise WiringError(f"{_kind(b)} {b.name!r}: input {port!r} names {wanted!r} as its source, "
+                                          f"which produces no {mtype.__name__}")
+                if not cands:
+                    raise WiringError(f"{_kind(b)} {b.name!r} needs a {mtype.__name__} on its input {port!r}, "
+                                      f"and no block produces one{_hint(mtype)}")
+                if len(cands) > 1:
+                    raise WiringError(f"{_kind(b)} {b.name!r}: several blocks produce the {mtype.__name__} its input "
+                                      f"{port!r} needs ({', '.join(p for p, _ in cands)}); name one in its sources")
+                p, o = cands[0]
+                self.connections.append(Connection(p, o, b.name, port, mtype))
+                if p != PLANT:
+                    deps[b.name].add(p)
+        self.order = self._sorted(deps)
+
+    @staticmethod
+    def _producers_of(producers, mtype):
+        out = []
+        for t, lst in producers.items():
+            if isinstance(t, type) and issubclass(t, mtype):
+                out += lst
+        return out
+
+    def _sorted(self, deps: dict[str, set[str]]) -> list[Block]:
+        by_name = {b.name: b for b in self.blocks}
+        rank = {b.name: (_KIND_ORDER.get(getattr(b, "kind", ""), 4), k) for k, b in enumerate(self.blocks)}
+        done: list[str] = []
+        pending = dict(deps)
+        while pending:
+            ready = sorted((n for n, d in pending.items() if d <= set(done)), key=rank.__getitem__)
+            if not ready:
+                raise WiringError("the flight-software blocks form a cycle: " + ", ".join(sorted(pending)))
+            done.append(ready[0])
+            del pending[ready[0]]
+        return [by_name[n] for n in done]
+
+    # ------------------------------------------------------------------ description
+    @property
+    def is_passive(self) -> bool:
+        """True when no block exists (the plant can fly in one compiled call)."""
+        return not self.blocks
+
+    @property
+    def acts_on_plant(self) -> bool:
+        """Whether some block produces a plant input (fin deflections or a body force and moment)."""
+        return any(issubclass(m, PLANT_INPUTS) for b in self.blocks for m in b.outputs.values())
+
+    def wiring(self) -> str:
+        """The graph, one line per block in execution order: its rate, inputs with their sources, outputs."""
+        lines = []
+        for b in self.order:
+            ins = [f"{c.input} <- {c.producer}.{c.output}" for c in self.connections if c.consumer == b.name]
+            outs = []
+            for port, mtype in b.outputs.items():
+                users = [c.consumer for c in self.connections if c.producer == b.name and c.output == port]
+                if issubclass(mtype, PLANT_INPUTS):
+                    users.append(PLANT)
+                outs.append(f"{port}: {mtype.__name__}" + "".join(f" -> {u}" for u in users))
+            text = f"{b.name} ({getattr(b, 'kind', 'block')}) @ {b.rate_hz:g} Hz:"
+            if ins:
+                text += " " + ", ".join(ins) + ";"
+            text += " -> " + ", ".join(outs) if outs else ""
+            lines.append(text)
+        return "\n".join(lines)
+
+    # ------------------------------------------------------------------ running
+    def start(self, n: int) -> "_LoopState":
+        """Reset every block for a batch of ``n`` flights; the state the loop carries between samples."""
+        for b in self.blocks:
+            b.reset(n)
+        self.records = {}
+        return _LoopState({b.name: Schedule(b.rate_hz) for b in self.blocks}, {})
+
+    def next_time(self, state: "_LoopState") -> float:
+        """The next sample instant of any block."""
+        return min((s.next_time for s in state.schedules.values()), default=np.inf)
+
+    def step(self, state: "_LoopState", t: float, truth) -> bool:
+        """Run every block due at ``t`` in order; returns whether any block ran.
+
+        ``truth`` is the plant's :class:`~gncsim.flight.truth.PlantTruth` at ``t``
+        (a callable returning it is accepted, so that it is computed only when
+        a block is due).
+        """
+        due = [b for b in self.order if state.schedules[b.name].is_due(t)]
+        if not due:
+            return False
+        if callable(truth):
+            truth = truth()
+        state.latest[(PLANT, "truth")] = truth
+        for b in due:
+            inputs = {}
+            for c in self.connections:
+                if c.consumer == b.name:
+                    inputs[c.input] = state.latest[(c.producer, c.output)]
+            out = b.step(t, inputs)
+            missing = set(b.outputs) - set(out)
+            if missing:
+                raise RuntimeError(f"{_kind(b)} {b.name!r} did not produce its output(s) {sorted(missing)}")
+            for port, msg in out.items():
+                want = b.outputs.get(port)
+                if want is None or not isinstance(msg, want):
+                    raise RuntimeError(f"{_kind(b)} {b.name!r} returned {type(msg).__name__} on {port!r}; "
+                                       f"it declares {getattr(want, '__name__', 'no such port')}")
+                state.latest[(b.name, port)] = msg
+            state.schedules[b.name].advance(t)
+            if self.record:
+                self.records.setdefault(b.name, []).append((t, dict(out)))
+        return True
+
+    def plant_inputs(self, state: "_LoopState", n: int, n_fins: int) -> tuple[np.ndarray, np.ndarray]:
+        """Fin deflections ``(N, n_fins)`` and body force/moment ``(N, 6)``: the sums of the latest messages."""
+        delta = np.zeros((n, max(n_fins, 1)))
+        fm = np.zeros((n, 6))
+        for (producer, _), msg in state.latest.items():
+            if producer == PLANT:
+                continue
+            if isinstance(msg, FinDeflections):
+                d = np.asarray(msg.delta, dtype=float)
+                if d.shape != (n, n_fins):
+                    raise RuntimeError(f"block {producer!r} produced fin deflections of shape {d.shape}; the plant "
+                                       f"has {n} flight(s) and {n_fins} fin panel(s)")
+                delta[:, :n_fins] += d
+            elif isinstance(msg, BodyForceMoment):
+                v = np.asarray(msg.values, dtype=float)
+                if v.shape != (n, 6):
+                    raise RuntimeError(f"block {producer!r} produced a force/moment of shape {v.shape}, "
+                                       f"not ({n}, 6)")
+                fm += v
+        return delta, fm
+
+
+@dataclass
+class _LoopState:
+    schedules: dict[str, Schedule]
+    latest: dict[tuple[str, str], Message]
+
+
+def _kind(block) -> str:
+    return getattr(block, "kind", "block")
+
+
+def _hint(mtype: type) -> str:
+    from .messages import NavEstimate
+
+    if mtype is NavEstimate:
+        return " (add a navigation block, e.g. TruthNavigation, or navigation: {type: truth})"
+    return ""
