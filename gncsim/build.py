@@ -18,9 +18,10 @@ from .aero.drag_curve import DragCurve, constant_drag_curve, load_drag_curve
 from .aero.tables import AeroTables
 from .config.loader import LoadedRocket, inertia_tensor, load_rocket_file
 from .config.schema import AfterTrigger, AltitudeTrigger, RocketFile
-from .environment.atmosphere import isa_profile
+from .environment.atmosphere import AtmosphereProfile, isa_profile
 from .environment.wind import WindModel
 from .errors import GncsimInputError
+from .registry import Registry, RegistryError
 from .flight.model import Environment, FlightModel, Rail, Rocket, SimulationSettings, Site
 from .flight.plant import Plant
 from .vehicle.geometry import FinSet, Nose, RocketGeometry, Transition
@@ -28,7 +29,7 @@ from .vehicle.mass import MassModel
 from .vehicle.motor import ThrustCurve, load_thrust_curve
 from .vehicle.parachute import Parachute
 
-__all__ = ["build_geometry", "build_aero", "datcom_grid", "build_motor", "build_mass", "build_parachutes",
+__all__ = ["AERO_SOURCES", "ATMOSPHERE_MODELS", "build_geometry", "build_aero", "datcom_grid", "build_motor", "build_mass", "build_parachutes",
            "build_environment", "build_model", "build_plant", "load_model"]
 
 
@@ -79,6 +80,33 @@ def datcom_grid(loaded: LoadedRocket, moment_reference: float):
     return DatcomGrid(g.mach, g.altitude, g.alpha_deg, moment_reference, g.stmach, g.tsmach)
 
 
+#: Aerodynamic sources by name (``aero.source``): each makes the :class:`AeroTables` of a geometry.
+AERO_SOURCES = Registry("aerodynamic source", "(loaded: LoadedRocket, geometry: RocketGeometry, "
+                        "moment_reference: float) -> AeroTables")
+
+
+@AERO_SOURCES.register("estimator")
+def estimator_source(loaded: LoadedRocket, geometry: RocketGeometry, moment_reference: float) -> AeroTables:
+    """The built-in semi-empirical estimator's tables up to ``aero.mach_max``."""
+    from .aero.estimator import default_mach_grid, estimate_tables
+
+    mach = default_mach_grid()
+    mach = mach[mach <= loaded.config.aero.mach_max + 1e-9]
+    return estimate_tables(geometry, mach=mach)
+
+
+@AERO_SOURCES.register("datcom")
+def datcom_source(loaded: LoadedRocket, geometry: RocketGeometry, moment_reference: float) -> AeroTables:
+    """DATCOM tables: read from ``aero.tables``, else made by running DATCOM (cached beside the rocket file)."""
+    from .aero.datcom import cached_tables, load_tables
+
+    cfg = loaded.config.aero
+    if cfg.tables is not None:
+        return load_tables(loaded.resolve(cfg.tables), geometry)
+    exe = loaded.resolve(cfg.executable) if cfg.executable else None
+    return cached_tables(geometry, datcom_grid(loaded, moment_reference), exe, loaded.base_dir)
+
+
 def build_aero(loaded: LoadedRocket, geometry: RocketGeometry, moment_reference: float | None = None) -> AeroTables:
     """Aerodynamic tables from the estimator or DATCOM, with the user's drag curve overriding CA.
 
@@ -88,21 +116,15 @@ def build_aero(loaded: LoadedRocket, geometry: RocketGeometry, moment_reference:
     same per-fin component model.
     """
     cfg = loaded.config.aero
-    if cfg.source == "datcom":
-        from .aero.datcom import cached_tables, load_tables
-
-        if cfg.tables is not None:
-            tables = load_tables(loaded.resolve(cfg.tables), geometry)
-        else:
-            exe = loaded.resolve(cfg.executable) if cfg.executable else None
-            xcg = moment_reference if moment_reference is not None else 0.5 * geometry.length
-            tables = cached_tables(geometry, datcom_grid(loaded, xcg), exe, loaded.base_dir)
-    else:
-        from .aero.estimator import default_mach_grid, estimate_tables
-
-        mach = default_mach_grid()
-        mach = mach[mach <= cfg.mach_max + 1e-9]
-        tables = estimate_tables(geometry, mach=mach)
+    try:
+        source = AERO_SOURCES.get(cfg.source)
+    except RegistryError as exc:
+        raise loaded.error(str(exc), "aero", "source") from None
+    xcg = moment_reference if moment_reference is not None else 0.5 * geometry.length
+    tables = source(loaded, geometry, xcg)
+    if not isinstance(tables, AeroTables):
+        raise loaded.error(f"aerodynamic source {cfg.source!r} returned {type(tables).__name__}, not AeroTables",
+                           "aero", "source")
     drag = _drag(loaded)
     if drag is not None:
         off, on = drag
@@ -159,23 +181,46 @@ def build_parachutes(cfg: RocketFile) -> tuple[Parachute, ...]:
     return tuple(out)
 
 
+#: Atmosphere models by name (``environment.atmosphere.model``): each makes the :class:`AtmosphereProfile`.
+ATMOSPHERE_MODELS = Registry("atmosphere model", "(loaded: LoadedRocket, site: Site) -> AtmosphereProfile")
+
+
+@ATMOSPHERE_MODELS.register("isa")
+def isa_model(loaded: LoadedRocket, site: Site) -> AtmosphereProfile:
+    """The International Standard Atmosphere, no wind."""
+    return isa_profile()
+
+
+@ATMOSPHERE_MODELS.register("era5")
+def era5_model(loaded: LoadedRocket, site: Site) -> AtmosphereProfile:
+    """An ERA5 pressure-level file at the site and launch time."""
+    from .environment.weather import load_era5
+
+    atm = loaded.config.environment.atmosphere
+    return load_era5(loaded.resolve(atm.file), site.latitude, site.longitude, site.date, horizontal=atm.horizontal)
+
+
+@ATMOSPHERE_MODELS.register("sounding")
+def sounding_model(loaded: LoadedRocket, site: Site) -> AtmosphereProfile:
+    """A CSV sounding."""
+    from .environment.weather import load_sounding_csv
+
+    return load_sounding_csv(loaded.resolve(loaded.config.environment.atmosphere.file))
+
+
 def build_environment(loaded: LoadedRocket, geometry: RocketGeometry, nozzle_station: float) -> Environment:
     """Atmosphere, wind, site and rail."""
     c = loaded.config
     env = c.environment
     site = Site(env.site.latitude, env.site.longitude, env.site.elevation, env.site.date)
-    atm = env.atmosphere
-    if atm.model == "era5":
-        from .environment.weather import load_era5
-
-        atmosphere = load_era5(loaded.resolve(atm.file), site.latitude, site.longitude, site.date,
-                               horizontal=atm.horizontal)
-    elif atm.model == "sounding":
-        from .environment.weather import load_sounding_csv
-
-        atmosphere = load_sounding_csv(loaded.resolve(atm.file))
-    else:
-        atmosphere = isa_profile()
+    try:
+        make = ATMOSPHERE_MODELS.get(env.atmosphere.model)
+    except RegistryError as exc:
+        raise loaded.error(str(exc), "environment", "atmosphere", "model") from None
+    atmosphere = make(loaded, site)
+    if not isinstance(atmosphere, AtmosphereProfile):
+        raise loaded.error(f"atmosphere model {env.atmosphere.model!r} returned {type(atmosphere).__name__}, "
+                           "not AtmosphereProfile", "environment", "atmosphere", "model")
     w = env.wind
     t = w.turbulence
     wind = WindModel(

@@ -115,6 +115,10 @@ class Registry:
             raise RegistryError(f"{self.kind} {label!r} lacks {', '.join(missing)} (the interface is "
                                 f"{', '.join(self.required)}; see the {self.kind} documentation)")
 
+    def unregister(self, name: str) -> None:
+        """Remove ``name`` (no error if it is not registered)."""
+        self._entries.pop(name, None)
+
     def names(self) -> tuple[str, ...]:
         """Registered names, in registration order."""
         return tuple(self._entries)

@@ -255,14 +255,14 @@ def check_consistency(loaded: LoadedRocket, check_files: bool = True) -> None:
     if aero.tables is not None and check_files and not loaded.resolve(aero.tables).is_file():
         raise err(f"aero table file not found: {loaded.resolve(aero.tables)}", "aero", "tables")
     atm = c.environment.atmosphere
-    if atm.model != "isa":
+    if atm.model in ("era5", "sounding"):
         if atm.file is None:
             raise err(f"atmosphere model '{atm.model}' needs a file", "environment", "atmosphere", "file")
         if check_files and not loaded.resolve(atm.file).is_file():
             raise err(f"weather file not found: {loaded.resolve(atm.file)}", "environment", "atmosphere", "file")
         if atm.model == "era5" and c.environment.site.date is None:
             raise err("an ERA5 atmosphere needs the launch date and time", "environment", "site", "date")
-    elif atm.file is not None:
+    elif atm.model == "isa" and atm.file is not None:
         raise err("the ISA takes no file (set model: era5 or sounding)", "environment", "atmosphere", "file")
     if c.simulation.dt_descent < c.simulation.dt:
         raise err("dt_descent should not be smaller than dt", "simulation", "dt_descent")

@@ -25,6 +25,8 @@ __all__ = [
 
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
+#: A registered component name or a user component's Python path ``package.module:Name`` (see gncsim.registry).
+PythonPath = Annotated[str, Field(pattern=r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$|^[A-Za-z_]\w*$")]
 
 
 class _Strict(BaseModel):
@@ -197,9 +199,10 @@ class WindConfig(_Strict):
 class AtmosphereConfig(_Strict):
     """Air properties (and a wind profile) against altitude."""
 
-    model: Literal["isa", "era5", "sounding"] = Field(
+    model: Literal["isa", "era5", "sounding"] | PythonPath = Field(
         "isa", description="'isa': International Standard Atmosphere, no wind; 'era5': an ERA5 pressure-level NetCDF "
-                           "file (classic or NetCDF-4) at the site and launch time; 'sounding': a CSV sounding.")
+                           "file (classic or NetCDF-4) at the site and launch time; 'sounding': a CSV sounding; "
+                           "or a registered model or Python path 'package.module:function' (gncsim.build.ATMOSPHERE_MODELS).")
     file: str | None = Field(None, description="Weather file for 'era5' or 'sounding' (path relative to this file).")
     horizontal: Literal["bilinear", "nearest"] = Field(
         "bilinear", description="ERA5: interpolate the four grid points around the site, or take the nearest.")
@@ -241,9 +244,11 @@ class DatcomGridConfig(_Strict):
 class AeroConfig(_Strict):
     """Aerodynamic coefficients."""
 
-    source: Literal["estimator", "datcom"] = Field(
+    source: Literal["estimator", "datcom"] | PythonPath = Field(
         "estimator", description="'estimator': the built-in semi-empirical estimator (no external program); "
-                                 "'datcom': USAF Digital DATCOM tables, read from `tables` or made by running DATCOM.")
+                                 "'datcom': USAF Digital DATCOM tables, read from `tables` or made by running DATCOM; "
+                                 "or a registered source or Python path 'package.module:function' "
+                                 "(gncsim.build.AERO_SOURCES).")
     tables: str | None = Field(None, description="DATCOM: a DATCOM output file (for006/datcom.out) or a gncsim table "
                                                  "file (.json) to read instead of running DATCOM.")
     executable: str | None = Field(None, description="DATCOM: the program to run (default: $GNCSIM_DATCOM, then PATH).")

@@ -11,10 +11,25 @@ from __future__ import annotations
 import numpy as np
 from scipy.stats import qmc
 
+from ..registry import Registry
+
 __all__ = ["SAMPLERS", "unit_design", "sample_values", "turbulence_seeds", "random_seed"]
 
-#: Sampler names (``dispersions.sampling``).
-SAMPLERS = ("lhs", "random")
+#: Samplers by name (``dispersions.sampling``): each maps ``(n, d, rng)`` to an ``(n, d)`` design on [0, 1)^d.
+SAMPLERS = Registry("sampler", "(n: int, d: int, rng: numpy.random.Generator) -> ndarray (n, d) in [0, 1)")
+
+
+@SAMPLERS.register("lhs")
+def latin_hypercube(n: int, d: int, rng: np.random.Generator) -> np.ndarray:
+    """Scrambled Latin Hypercube (``scipy.stats.qmc.LatinHypercube``): each of the ``n`` equal-probability
+    strata of every parameter holds exactly one sample."""
+    return qmc.LatinHypercube(d, rng=rng).random(n)
+
+
+@SAMPLERS.register("random")
+def independent_uniform(n: int, d: int, rng: np.random.Generator) -> np.ndarray:
+    """Independent uniform draws."""
+    return rng.random((n, d))
 
 
 def _rng(seed: int, stream: int) -> np.random.Generator:
@@ -32,19 +47,22 @@ def unit_design(n: int, d: int, seed: int, method: str = "lhs") -> np.ndarray:
         Number of uncertain parameters.
     seed : int
         Run seed.
-    method : {'lhs', 'random'}
-        ``lhs``: scrambled Latin Hypercube (``scipy.stats.qmc.LatinHypercube``): every one of the ``n``
-        equal-probability strata of every parameter holds exactly one sample. ``random``: independent
-        uniform draws.
+    method : str
+        A name of :data:`SAMPLERS` (``lhs``, the default, or ``random``) or a Python path
+        ``package.module:function`` with the same signature.
+
+    Returns
+    -------
+    ndarray (n, d)
+        The design, reproducible from ``seed``.
     """
-    if method not in SAMPLERS:
-        raise ValueError(f"unknown sampling method {method!r}")
+    sampler = SAMPLERS.get(method)
     if d == 0:
         return np.zeros((n, 0))
-    rng = _rng(seed, 0)
-    if method == "lhs":
-        return qmc.LatinHypercube(d, rng=rng).random(n)
-    return rng.random((n, d))
+    design = np.asarray(sampler(n, d, _rng(seed, 0)), dtype=float)
+    if design.shape != (n, d) or not np.all((design >= 0.0) & (design < 1.0)):
+        raise ValueError(f"sampler {method!r} must return an ({n}, {d}) array in [0, 1)")
+    return design
 
 
 def sample_values(distributions, unit: np.ndarray) -> np.ndarray:

@@ -20,9 +20,11 @@ from ..build import build_model
 from ..config.loader import LoadedRocket, format_path, line_of, load_rocket_file, read_yaml_with_lines
 from ..errors import GncsimInputError
 from ..flight.model import FlightModel
+from ..registry import RegistryError
 from .config import DispersionsConfig, DistributionConfig, MonteCarloFile
 from .distributions import Distribution, Gaussian, Uniform
 from .parameters import ResolvedParameter, resolve_parameter
+from .sampling import SAMPLERS
 
 __all__ = ["UncertainParameter", "Study", "load_study", "make_study", "make_distribution"]
 
@@ -159,8 +161,10 @@ def make_study(loaded: LoadedRocket, parameters: dict, *, model: FlightModel | N
         raise GncsimInputError("disperse wet_mass or dry_mass, not both: the other follows from the propellant mass, "
                                "which follows the impulse (paper section VII)", file=source,
                                line=line_of(lines, key), field=format_path(key))
-    if sampling not in ("lhs", "random"):
-        raise GncsimInputError(f"sampling must be 'lhs' or 'random', got {sampling!r}", file=source)
+    try:
+        SAMPLERS.get(sampling)
+    except RegistryError as exc:
+        raise GncsimInputError(str(exc), file=source, field="dispersions.sampling") from None
     return Study(source, loaded, model, tuple(out), sampling, samples, seed)
 
 
