@@ -264,7 +264,7 @@ def axial_alpha_factor(alpha):
 def _profile(geometry: RocketGeometry, n: int = 2000):
     """Stations and radii sampled along the whole body."""
     x = np.linspace(0.0, geometry.length, n + 1)
-    r = np.array([geometry.radius_at(float(xi)) for xi in x])
+    r = geometry.radii_at(x)
     return x, r
 
 

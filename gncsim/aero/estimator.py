@@ -92,7 +92,7 @@ def nose_properties(nose: Nose, n: int = 800) -> dict:
     """
     h = nose.length / n
     x = (np.arange(n) + 0.5) * h
-    r = np.array([nose.radius(float(xi)) for xi in x])
+    r = nose.radii(x)
     volume = float(np.sum(math.pi * r**2) * h)
     plan = float(np.sum(2.0 * r) * h)
     centroid = float(np.sum(2.0 * r * x) * h / plan)
@@ -171,7 +171,7 @@ def crossflow_drag_coefficient(crossflow_mach):
 
 def _body_planform(geometry: RocketGeometry, n: int = 2000) -> tuple[float, float]:
     x = np.linspace(0.0, geometry.length, n + 1)
-    r = np.array([geometry.radius_at(float(xi)) for xi in x])
+    r = geometry.radii_at(x)
     w = 2.0 * r
     dx = np.diff(x)
     area = float(np.sum(0.5 * (w[1:] + w[:-1]) * dx))

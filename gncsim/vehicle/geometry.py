@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 __all__ = ["NOSE_SHAPES", "Nose", "Transition", "FinSet", "RocketGeometry"]
 
 #: Nose shapes understood by the estimator and the DATCOM deck writer.
@@ -67,6 +69,34 @@ class Nose:
         if s == "elliptical":
             return R * math.sqrt(max(0.0, 1.0 - ((L - x) / L) ** 2))
         raise ValueError(f"unknown nose shape {s!r}")
+
+    def radii(self, x) -> np.ndarray:
+        """:meth:`radius` at every station of the array ``x``, m (vectorised; the same formulas)."""
+        x = np.asarray(x, dtype=float)
+        L, R = self.length, self.base_radius
+        xi = np.clip(x, 0.0, L)
+        s = self.shape
+        if s == "conical":
+            r = R * xi / L
+        elif s in ("ogive", "tangent_ogive"):
+            rho = (R * R + L * L) / (2.0 * R)
+            r = np.sqrt(rho * rho - (L - xi) ** 2) + R - rho
+        elif s in ("von_karman", "haack"):
+            theta = np.arccos(1.0 - 2.0 * xi / L)
+            c = 0.0 if s == "von_karman" else self.shape_parameter
+            r = R / math.sqrt(math.pi) * np.sqrt(theta - np.sin(2.0 * theta) / 2.0 + c * np.sin(theta) ** 3)
+        elif s == "parabolic":
+            k = self.shape_parameter if self.shape_parameter > 0 else 1.0
+            u = xi / L
+            r = R * (2.0 * u - k * u * u) / (2.0 - k)
+        elif s == "power":
+            n = self.shape_parameter if self.shape_parameter > 0 else 0.5
+            r = R * (xi / L) ** n
+        elif s == "elliptical":
+            r = R * np.sqrt(np.maximum(0.0, 1.0 - ((L - xi) / L) ** 2))
+        else:
+            raise ValueError(f"unknown nose shape {s!r}")
+        return np.where(x <= 0.0, 0.0, np.where(x >= L, R, r))
 
     def volume(self, n: int = 400) -> float:
         """Enclosed volume, m³ (midpoint rule over ``n`` slices)."""
@@ -228,6 +258,18 @@ class RocketGeometry:
             last = max(self.transitions, key=lambda t: t.station)
             return last.aft_radius
         return self.radius
+
+    def radii_at(self, x) -> np.ndarray:
+        """:meth:`radius_at` at every station of the array ``x``, m (vectorised)."""
+        x = np.asarray(x, dtype=float)
+        r = np.where(x <= self.nose.length, self.nose.radii(x), self.radius)
+        done = x <= self.nose.length
+        for t in self.transitions:
+            inside = ~done & (x >= t.station) & (x <= t.station + t.length)
+            f = (x - t.station) / t.length if t.length > 0 else np.ones_like(x)
+            r = np.where(inside, t.fore_radius + f * (t.aft_radius - t.fore_radius), r)
+            done = done | inside
+        return np.where((x < 0.0) | (x > self.length), 0.0, r)
 
     def radius_at(self, x: float) -> float:
         """Outer radius at station ``x``, m (0 outside the body)."""
