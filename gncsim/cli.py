@@ -10,7 +10,6 @@ starts fast.
 from __future__ import annotations
 
 import json
-import math
 import sys
 from pathlib import Path
 from typing import List, Optional
@@ -30,25 +29,10 @@ def _fail_input(exc) -> None:
     raise typer.Exit(EXIT_INPUT)
 
 
-def _json_default(v):
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if hasattr(v, "tolist"):
-        return v.tolist()
-    return str(v)
-
-
 def _print_json(obj) -> None:
-    def clean(o):
-        if isinstance(o, float) and not math.isfinite(o):
-            return None
-        if isinstance(o, dict):
-            return {k: clean(v) for k, v in o.items()}
-        if isinstance(o, (list, tuple)):
-            return [clean(v) for v in o]
-        return o
+    from .jsonsafe import dumps
 
-    sys.stdout.write(json.dumps(clean(obj), default=_json_default) + "\n")
+    sys.stdout.write(dumps(obj) + "\n")
 
 
 @app.command()
@@ -83,7 +67,9 @@ def fly(
         flog = result.flight_log()
         written.append(flog.to_csv(out_dir / "log.csv"))
         written.append(flog.to_parquet(out_dir / "log.parquet"))
-        (out_dir / "summary.json").write_text(json.dumps(summary, default=_json_default, indent=2) + "\n")
+        from .jsonsafe import dumps
+
+        (out_dir / "summary.json").write_text(dumps(summary, indent=2) + "\n")
         written.append(out_dir / "summary.json")
     if plots:
         from .analysis.plots import plot_flight

@@ -8,15 +8,12 @@ options and exits with the status they return: 0 when done, 1 when a
 
 from __future__ import annotations
 
-import json
-import math
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from ..analysis.statistics import summarize
 from ..errors import GncsimInputError
+from ..jsonsafe import dumps, json_safe
 from .batch import OUTCOME_KEYS, fly_logged
 from .requirements import check_requirements, parse_requirement
 from .runner import design, run_montecarlo
@@ -33,19 +30,6 @@ _TABLE_OUTCOMES = ("apogee_m", "apogee_time_s", "max_speed_mps", "max_mach", "ma
                    "landing_north_m", "landing_radius_m")
 
 
-def _clean(obj):
-    """NaN/inf → None, numpy scalars → Python, so that the JSON is strict."""
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, (np.floating, float)):
-        return float(obj) if math.isfinite(obj) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    return obj
-
-
 def montecarlo_outputs(run, *, plots: bool = True) -> dict:
     """Summary, ellipses, confidence intervals and plots of a run, written to its directory.
 
@@ -59,7 +43,7 @@ def montecarlo_outputs(run, *, plots: bool = True) -> dict:
     summary = {"n": summary.pop("n"), "n_failed": summary.pop("n_failed"), "n_planned": run.n, "seed": run.seed,
                "sampling": run.study.sampling, "interrupted": run.interrupted, "directory": str(run.directory),
                "parameters": run.study.names, **summary}
-    summary = _clean(summary)
+    summary = json_safe(summary)
     store = ResultStore.open(run.directory)
     store.write_json("summary.json", summary)
     if plots:
@@ -139,7 +123,7 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
         summary["requirements"] = [{"requirement": r.requirement.text, "value": r.value, "passed": r.passed,
                                     "margin": r.margin} for r in results]
     if json_output:
-        sys.stdout.write(json.dumps(_clean(summary)) + "\n")
+        sys.stdout.write(dumps(summary) + "\n")
     else:
         con = Console()
         _print_summary(summary, con)
@@ -181,16 +165,16 @@ def sweep_command(file: str | Path, params, *, json_output: bool = False, out: s
         row["reason"] = str(result.column("reason")[i])
         row.update({k: float(result.column(k)[i]) for k in OUTCOME_KEYS})
         points.append(row)
-    payload = _clean({"parameters": [{"name": a.name, "start": a.start, "stop": a.stop, "count": a.count}
-                                     for a in result.axes], "n": len(points),
-                      "n_failed": sum(p["status"] != "ok" for p in points), "points": points,
-                      "directory": str(out)})
-    (out / "sweep.json").write_text(json.dumps(payload, indent=2))
+    payload = json_safe({"parameters": [{"name": a.name, "start": a.start, "stop": a.stop, "count": a.count}
+                                        for a in result.axes], "n": len(points),
+                         "n_failed": sum(p["status"] != "ok" for p in points), "points": points,
+                         "directory": str(out)})
+    (out / "sweep.json").write_text(dumps(payload, indent=2))
     from ..analysis.dispersion_plots import plot_sweep
 
     plot_sweep(result, out / "sweep.png")
     if json_output:
-        sys.stdout.write(json.dumps(payload) + "\n")
+        sys.stdout.write(dumps(payload) + "\n")
     else:
         t = Table(title=f"Sweep of {', '.join(a.name for a in result.axes)} ({len(points)} points)")
         for a in result.axes:

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dynamics import layout as L
+from ..jsonsafe import json_safe
 
 __all__ = ["FlightLog", "BatchResult", "SUMMARY_KEYS"]
 
@@ -165,4 +166,4 @@ class BatchResult:
         out["status"] = "failed" if reason else "ok"
         out["reason"] = reason
         out["final_phase"] = L.PHASE_NAMES[int(self.phases[i])]
-        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()}
+        return json_safe(out)
