@@ -19,7 +19,7 @@ from gncsim.analysis.measured_log import (
 )
 from gncsim.errors import GncsimInputError
 
-LOGS = Path(__file__).resolve().parents[1] / "data" / "logs"
+LOGS = Path(__file__).resolve().parents[2] / "rockets" / "data"  # the example rockets' data (SOURCES.md there)
 NDRT = LOGS / "ndrt_2020_flight_data.csv"
 BELLA = LOGS / "bella_lui_flight_data_filtered.csv"
 

@@ -16,7 +16,7 @@ from gncsim.errors import GncsimInputError
 
 xr = pytest.importorskip("xarray")
 
-DATA = Path(__file__).resolve().parents[1] / "data" / "weather"
+DATA = Path(__file__).resolve().parents[2] / "rockets" / "data"  # the example rockets' data (SOURCES.md there)
 NDRT = DATA / "ndrt_2020_weather_data_ERA5.nc"
 BELLA = DATA / "bella_lui_weather_data_ERA5.nc"
 NDRT_SITE = (41.775447, -86.572467, datetime(2020, 2, 23, 16, 0))
