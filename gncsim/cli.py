@@ -269,8 +269,20 @@ def schema() -> None:
     sys.stdout.write(json.dumps(RocketFile.model_json_schema(), indent=2) + "\n")
 
 
+def _use_file_backend() -> None:
+    """The command writes PNG files and opens no window: matplotlib's Agg backend, set
+    before matplotlib is imported (the library modules draw on Figure objects and never
+    choose a backend themselves)."""
+    import os
+
+    os.environ["MPLBACKEND"] = "Agg"
+    if "matplotlib" in sys.modules:  # imported by a caller of main()
+        sys.modules["matplotlib"].use("Agg")
+
+
 def main() -> None:
     """Entry point of the ``gncsim`` script."""
+    _use_file_backend()
     app()
 
 

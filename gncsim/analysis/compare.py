@@ -475,10 +475,7 @@ def plot_comparison(
     Path
         The file written.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # no pyplot: no GUI backend, no global state
 
     log, _, rocket = _unpack(flight)
     _check_log(log)
@@ -490,7 +487,8 @@ def plot_comparison(
     off = float(time_offset_s)
     t = log["time_s"]
 
-    fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    fig = Figure(figsize=(8, 9))
+    axes = fig.subplots(3, 1, sharex=True)
     sim_style = {"color": "C0", "lw": 1.6, "label": "gncsim"}
     meas_style = {"color": "C3", "lw": 1.0, "alpha": 0.85, "label": "measured"}
     acc_label = "vertical acceleration [m/s²]" if kind == "vertical" else "axial specific force [m/s²]"
@@ -516,5 +514,4 @@ def plot_comparison(
     fig.suptitle(title or (f"{rocket}: simulated and measured flight" if rocket else "simulated and measured flight"))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
