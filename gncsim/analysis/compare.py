@@ -8,7 +8,8 @@ module does both:
   the largest vertical speed (value and time), at the largest acceleration
   (over the span of the measured acceleration) and at landing (time, and
   vertical speed when the log has a vertical speed);
-* :func:`comparison_table` prints them as an aligned text table and
+* :func:`comparison_table` prints them as a text table (rich, as every
+  table of the commands) and
   :meth:`ComparisonResult.to_dict` as JSON-ready data;
 * :func:`plot_comparison` writes a PNG with three stacked panels against
   time: altitude, vertical speed and acceleration, simulation and log
@@ -401,7 +402,7 @@ def _fmt(v: float | None, unit: str) -> str:
 
 
 def comparison_table(result: ComparisonResult, title: str = "") -> str:
-    """The comparison as an aligned text table.
+    """The comparison as a text table (:func:`gncsim.console.text_table`, full width, never cut).
 
     Parameters
     ----------
@@ -416,20 +417,17 @@ def comparison_table(result: ComparisonResult, title: str = "") -> str:
         One row per quantity: label, measured, simulated, error and relative
         error (``—`` where a value is missing), then any notes.
     """
-    header = ("quantity", "measured", "gncsim", "error", "rel. error", "unit")
-    rows = [header]
+    from gncsim.console import render_text, text_table
+
+    rows = []
     for q in result.quantities:
         rel = q.relative_error
         rows.append((q.label, _fmt(q.measured, q.unit), _fmt(q.simulated, q.unit),
                      "—" if q.error is None else f"{q.error:+.3f}" if q.unit == "s" else f"{q.error:+.2f}",
                      "—" if rel is None else f"{100 * rel:+.2f} %", q.unit))
-    widths = [max(len(r[c]) for r in rows) for c in range(len(header))]
-    lines = [title] if title else []
-    for n, r in enumerate(rows):
-        cells = [r[0].ljust(widths[0])] + [r[c].rjust(widths[c]) for c in range(1, 5)] + [r[5]]
-        lines.append("  ".join(cells).rstrip())
-        if n == 0:
-            lines.append("  ".join("-" * w for w in widths))
+    columns = [("quantity", "left"), ("measured", "right"), ("gncsim", "right"), ("error", "right"),
+               ("rel. error", "right"), ("unit", "left")]
+    lines = [render_text(text_table(columns, rows, title=title or None))]
     lines.append(f"acceleration compared: {'vertical' if result.acceleration == 'vertical' else 'axial specific force'}")
     if result.measured_source:
         lines.append(f"measured: {result.measured_source}")

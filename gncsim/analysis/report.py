@@ -25,7 +25,24 @@ SUMMARY_LABELS = (
 
 
 def flight_table(summary: dict, title: str = "") -> str:
-    """The summary as an aligned text table (one row per outcome, then the parachute events)."""
+    """The flight summary as an aligned text table, as ``gncsim fly`` prints it.
+
+    Parameters
+    ----------
+    summary : dict
+        :meth:`~gncsim.flight.log.BatchResult.summary` of the flight.
+    title : str
+        First line (the rocket name); none if empty.
+
+    Returns
+    -------
+    str
+        One row per :data:`SUMMARY_LABELS` entry (``—`` where the value is
+        missing), one per parachute opening, then the status. Rendered by
+        :func:`gncsim.console.render_text`: full width, never cut.
+    """
+    from ..console import render_text, text_table
+
     rows = []
     for key, label, unit, fmt in SUMMARY_LABELS:
         v = summary.get(key)
@@ -35,8 +52,6 @@ def flight_table(summary: dict, title: str = "") -> str:
         rows.append((f"{chute['name']} open", "—" if t is None else f"{t:.2f}", "s"))
     status = summary.get("status", "ok")
     rows.append(("status", status if status == "ok" else f"{status}: {summary.get('reason', '')}", ""))
-    w0 = max(len(r[0]) for r in rows)
-    w1 = max(len(r[1]) for r in rows)
-    lines = [title] if title else []
-    lines += [f"  {a:<{w0}}  {b:>{w1}} {c}".rstrip() for a, b, c in rows]
-    return "\n".join(lines)
+    table = text_table([("quantity", "left"), ("value", "right"), ("unit", "left")], rows, title=title or None,
+                       header=False)
+    return render_text(table)

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from ..analysis.statistics import summarize
+from ..console import console, text_table
 from ..errors import GncsimInputError
 from ..jsonsafe import dumps, json_safe
 from .batch import OUTCOME_KEYS, fly_logged
@@ -63,33 +64,27 @@ def montecarlo_outputs(run, *, plots: bool = True) -> dict:
     return summary
 
 
-def _print_summary(summary: dict, console) -> None:
-    from rich.table import Table
-
-    t = Table(title=f"Monte Carlo: {summary['n']} samples, {summary['n_failed']} failed (seed {summary['seed']})")
-    t.add_column("outcome")
-    for k in ("mean", "std", "min", "p01", "p05", "p50", "p95", "p99", "max"):
-        t.add_column(k, justify="right")
+def _print_summary(summary: dict, con) -> None:
+    stats = ("mean", "std", "min", "p01", "p05", "p50", "p95", "p99", "max")
     fmt = lambda v: "—" if v is None else f"{v:.5g}"  # noqa: E731
-    for name in _TABLE_OUTCOMES:
-        s = summary.get(name)
-        if s:
-            t.add_row(name, *[fmt(s[k]) for k in ("mean", "std", "min", "p01", "p05", "p50", "p95", "p99", "max")])
-    console.print(t)
+    rows = [(name, *[fmt(summary[name][k]) for k in stats]) for name in _TABLE_OUTCOMES if summary.get(name)]
+    t = text_table([("outcome", "left")] + [(k, "right") for k in stats], rows,
+                   title=f"Monte Carlo: {summary['n']} samples, {summary['n_failed']} failed (seed {summary['seed']})")
+    con.print(t)
     lvl = summary.get("confidence_level", 0.95)
     for name in ("apogee_m", "landing_radius_m"):
         s = summary.get(name) or {}
         ci = s.get("ci") or {}
         parts = [f"{k} [{v[0]:.5g}, {v[1]:.5g}]" for k, v in ci.items() if v]
         if parts:
-            console.print(f"{lvl:.0%} confidence, {name}: " + "; ".join(parts))
+            con.print(f"{lvl:.0%} confidence, {name}: " + "; ".join(parts))
     for el in summary.get("landing_ellipses", []):
-        console.print(f"landing ellipse {el['probability']:.0%}: centre ({el['center_east']:.1f} E, "
+        con.print(f"landing ellipse {el['probability']:.0%}: centre ({el['center_east']:.1f} E, "
                       f"{el['center_north']:.1f} N) m, semi-axes {el['semi_major']:.1f} × {el['semi_minor']:.1f} m, "
                       f"major axis {el['angle_deg']:.1f}° from East, holds {el['coverage']:.1%} of the samples")
     if summary.get("failures"):
         for reason, count in summary["failures"].items():
-            console.print(f"[yellow]{count} failed:[/yellow] {reason}")
+            con.print(f"[yellow]{count} failed:[/yellow] {reason}")
 
 
 def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | None = None,
@@ -104,8 +99,6 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
     int
         Exit status: 0, 1 if a requirement fails, 130 if interrupted.
     """
-    from rich.console import Console
-
     requirements = [parse_requirement(r) for r in require]  # malformed → exit 2 before any flight
     if workers is not None and workers < 1:
         raise GncsimInputError(f"--workers must be at least 1, got {workers}", field="--workers")
@@ -113,7 +106,7 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
     if progress is None:
         progress = sys.stderr.isatty()
     run = run_montecarlo(study, n, seed=seed, out=out, workers=workers, dask=dask, resume=resume, progress=progress)
-    err = Console(stderr=True)
+    err = console(stderr=True)
     if run.table is None:
         err.print(f"interrupted before any sample finished; resume with --resume {run.directory}")
         return 130
@@ -125,11 +118,11 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
     if json_output:
         sys.stdout.write(dumps(summary) + "\n")
     else:
-        con = Console()
+        con = console()
         _print_summary(summary, con)
         con.print(f"results: {run.directory}/results.parquet, results.csv, summary.json, plots")
     for r in results:
-        (err if json_output else Console()).print(r.message(), markup=False, highlight=False)
+        (err if json_output else console()).print(r.message(), markup=False, highlight=False)
     if run.interrupted:
         err.print(f"interrupted: {run.n_done} of {run.n} samples are saved; continue with --resume {run.directory}")
         return 130
@@ -145,8 +138,6 @@ def sweep_command(file: str | Path, params, *, json_output: bool = False, out: s
     """
     import pyarrow.csv as pacsv
     import pyarrow.parquet as pq
-    from rich.console import Console
-    from rich.table import Table
 
     axes = [parse_sweep_param(p) for p in params]
     if progress is None:
@@ -176,17 +167,11 @@ def sweep_command(file: str | Path, params, *, json_output: bool = False, out: s
     if json_output:
         sys.stdout.write(dumps(payload) + "\n")
     else:
-        t = Table(title=f"Sweep of {', '.join(a.name for a in result.axes)} ({len(points)} points)")
-        for a in result.axes:
-            t.add_column(a.name, justify="right")
-        for k in shown:
-            t.add_column(k, justify="right")
-        t.add_column("status")
-        for p in payload["points"]:
-            t.add_row(*[f"{p[a.name]:.5g}" for a in result.axes],
-                      *["—" if p[k] is None else f"{p[k]:.5g}" for k in shown],
-                      p["status"] + (f" ({p['reason']})" if p["reason"] else ""))
-        con = Console()
+        columns = [(a.name, "right") for a in result.axes] + [(k, "right") for k in shown] + [("status", "left")]
+        rows = [(*[f"{p[a.name]:.5g}" for a in result.axes], *["—" if p[k] is None else f"{p[k]:.5g}" for k in shown],
+                 p["status"] + (f" ({p['reason']})" if p["reason"] else "")) for p in payload["points"]]
+        t = text_table(columns, rows, title=f"Sweep of {', '.join(a.name for a in result.axes)} ({len(points)} points)")
+        con = console()
         con.print(t)
         con.print(f"results: {out}/sweep.parquet, sweep.csv, sweep.json, sweep.png")
     return 0
