@@ -87,12 +87,46 @@ def fly(
         raise typer.Exit(EXIT_DIVERGED)
 
 
+def _file_kind(path: Path) -> str:
+    """``"montecarlo"`` for a Monte Carlo file (it names a ``rocket:`` and has no ``body:``, the rule of
+    :func:`gncsim.dispersion.study.load_study`), ``"dispersed"`` for a rocket file with a
+    ``dispersions:`` section, else ``"rocket"``."""
+    from .config.loader import read_yaml_with_lines
+    from .textfile import read_user_text
+
+    if not path.is_file():
+        return "rocket"  # the rocket-file loader reports it
+    data, _ = read_yaml_with_lines(read_user_text(path, "file"), path)
+    if isinstance(data, dict) and "rocket" in data and "body" not in data:
+        return "montecarlo"
+    return "dispersed" if isinstance(data, dict) and "dispersions" in data else "rocket"
+
+
+def _validate_dispersions(path: Path) -> Path:
+    """Check the dispersions of a Monte Carlo file or a rocket file against the rocket, print their
+    OK line and return the rocket file's path."""
+    from .dispersion.study import load_study
+
+    study = load_study(path)
+    k = len(study.parameters)
+    text = f"{k} dispersed parameter{'' if k == 1 else 's'} ({', '.join(study.names) or 'none'}), {study.sampling} sampling"
+    if study.source == study.loaded.path:
+        typer.echo(f"{path}: OK — dispersions: {text}")
+    else:
+        typer.echo(f"{path}: OK — Monte Carlo file: {text}, "
+                   f"{study.samples if study.samples is not None else 'default'} samples, "
+                   f"seed {study.seed if study.seed is not None else 'random'}; its rocket file is {study.loaded.path}")
+    return study.loaded.path
+
+
 @app.command()
-def validate(rocket: Path = typer.Argument(..., help="Rocket file (YAML).")) -> None:
-    """Check a rocket file and report the first problem, or OK."""
+def validate(rocket: Path = typer.Argument(..., help="Rocket file, or Monte Carlo file naming one (YAML).")) -> None:
+    """Check a rocket file, or a Monte Carlo file and its rocket, and report the first problem, or OK."""
     from .errors import GncsimInputError
 
     try:
+        if _file_kind(rocket) != "rocket":
+            rocket = _validate_dispersions(rocket)  # then the rocket file it names, as below
         from .build import load_model
 
         model = load_model(rocket)
