@@ -143,7 +143,7 @@ def stagnation_drag_coefficient(mach):
 
 
 def base_drag_coefficient(mach):
-    """Base drag per base area: ``0.12 + 0.13 M²`` for M < 1, ``0.25/M`` above (Fleeman, via Niskanen eq. 3.94)."""
+    """Base drag per base area: ``0.12 + 0.13 M²`` for M < 1, ``0.25/M`` above (Fleeman, via Niskanen eq. (3.94))."""
     M = np.asarray(mach, dtype=float)
     return np.where(M < 1.0, 0.12 + 0.13 * M**2, 0.25 / np.maximum(M, 1.0))
 
@@ -202,7 +202,7 @@ def nose_pressure_drag_coefficient(nose: Nose, mach):
     """Nose pressure and wave drag, per the nose base area.
 
     * Subsonic (M ≤ 0.8): ``0.8 sin² φ`` with φ the joint angle at the shoulder
-      (Niskanen eq. 3.86): zero for noses tangent to the body.
+      (Niskanen eq. (3.86)): zero for noses tangent to the body.
     * Supersonic (M ≥ 1): Fleeman's sharp-nose wave drag
       ``(1.59 + 1.83/M²) [atan(0.5/(l_N/d))]^1.69``. It is used for every nose
       shape, which overestimates the wave drag of Haack-series noses a little.
@@ -328,7 +328,7 @@ def drag_breakdown(
     re = reynolds_number(M, length, altitude)
     cf = skin_friction_coefficient(re, M, geometry.surface_roughness, length)
 
-    # Skin friction (Niskanen eq. 3.84): body corrected for its fineness, fins for their thickness.
+    # Skin friction (Niskanen eq. (3.84)): body corrected for its fineness, fins for their thickness.
     fineness = length / geometry.diameter
     friction_body = cf * (1.0 + 1.0 / (2.0 * fineness)) * body_wetted_area(geometry) / a_ref
     friction_fins = np.zeros_like(M)

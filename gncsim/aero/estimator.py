@@ -104,7 +104,7 @@ def body_components(geometry: RocketGeometry) -> list[dict]:
     """Barrowman normal-force slope and CP of each body component.
 
     ``CNα = 2 (A(l) − A(0))/A_ref`` and ``X = x₀ + (l A(l) − V)/(A(l) − A(0))``
-    (Barrowman; Niskanen eqs. 3.18 and 3.28). The cylindrical tube carries no
+    (Barrowman; Niskanen eqs. (3.18) and (3.28)). The cylindrical tube carries no
     potential normal force. A boat tail (``A(l) < A(0)``) has a negative slope.
 
     Returns
@@ -182,7 +182,7 @@ def _body_planform(geometry: RocketGeometry, n: int = 2000) -> tuple[float, floa
 def body_normal_force(geometry: RocketGeometry, mach, alpha) -> tuple[np.ndarray, np.ndarray]:
     """Body normal-force coefficient and CP over (Mach, α).
 
-    Jorgensen (NASA TR R-474, eq. 1), extended to Barrowman components:
+    Jorgensen (NASA TR R-474, eq. (1)), extended to Barrowman components:
 
     ``CN = CNα,B sin α cos α cos(α/2) + η C_dn(M sin α) (A_p/A_ref) sin² α``
 
@@ -294,7 +294,7 @@ def fin_normal_force_slope(finset: FinSet, mach, reference_area: float, *, inter
     """Normal-force slope of ONE fin panel, per rad, on the rocket reference area.
 
     * Subsonic (M ≤ 0.9): Diederich's semi-empirical lift-curve slope of the
-      two-panel wing (DATCOM 4.1.3.2, the formula of Barrowman and Niskanen eq. 3.33)
+      two-panel wing (DATCOM 4.1.3.2, the formula of Barrowman and Niskanen eq. (3.33))
       ``2πA/(2 + √(4 + A²(β² + tan² Λ_c/2)))`` with Prandtl–Glauert β = √(1 − M²).
     * Supersonic (M ≥ 1.3): Ackeret's ``4/β`` with the tip-loss factor
       ``1 − 1/(2βA)``, β = √(M² − 1); below βA = 1 (where that factor stops
@@ -340,7 +340,7 @@ def fin_cp_fraction(finset: FinSet, mach):
     * Subsonic (M ≤ 0.9): the quarter chord (Barrowman).
     * Supersonic (M ≥ 1.3): Fleeman's linear-theory fit
       ``(βA − 0.67)/(2βA − 1)`` (Fleeman, *Tactical Missile Design*, p. 33; as
-      given by Niskanen eq. 3.31), clamped to 0.25…0.5 (it tends to the
+      given by Niskanen eq. (3.31)), clamped to 0.25…0.5 (it tends to the
       Ackeret mid-chord at high βA; below βA = 1 it is replaced by a linear
       rise from 0.25 to 0.33).
     * In between: the same cubic Hermite join as the normal force.

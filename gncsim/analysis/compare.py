@@ -226,8 +226,10 @@ def simulated_acceleration(flight_log, kind: Literal["vertical", "axial"]) -> np
     kind : {"vertical", "axial"}
         ``"vertical"``: the inertial vertical acceleration ``az_up_mps2``.
         ``"axial"``: what an axial accelerometer reads, the specific force
-        ``(thrust + aerodynamic axial force) / mass`` along the body axis; under
-        a parachute (point-mass descent) the drag magnitude over the mass.
+        ``(thrust + aerodynamic axial force) / mass`` along the body axis (the
+        x components of the non-gravitational forces of eq. (14)); under a
+        parachute (the point-mass descent of eq. (16)) the drag magnitude over
+        the mass.
 
     Returns
     -------

@@ -199,6 +199,13 @@ def parse_column_mapping(spec: str | Path) -> dict[str, str]:
     GncsimInputError
         If a line or item is not ``key=value``, a key is unknown, or the YAML
         is not a mapping.
+
+    Examples
+    --------
+    The mapping of a Raven altimeter log that gives altitude in feet:
+
+    >>> parse_column_mapping("time=Time (s),altitude=Altitude (Ft-AGL),altitude_unit=ft")
+    {'time': 'Time (s)', 'altitude': 'Altitude (Ft-AGL)', 'altitude_unit': 'ft'}
     """
     path = Path(spec) if not isinstance(spec, Path) else spec
     is_file = False

@@ -92,12 +92,43 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
                        dask: str | None = None, resume: str | Path | None = None, require=(),
                        plots: bool = True, progress: bool | None = None) -> int:
     """``gncsim montecarlo FILE --n N [--seed S] [--out DIR] [--json] [--workers N] [--dask ADDRESS|local]
-    [--resume DIR] [--require EXPR]...``
+    [--resume DIR] [--require EXPR]...``: run, summarise, plot and print a Monte Carlo analysis.
+
+    Parameters
+    ----------
+    file : str or Path
+        A rocket file with a ``dispersions:`` section, or a Monte Carlo file naming a rocket file.
+    n : int, optional
+        Number of samples (default: the file's ``samples``, else 100).
+    seed : int, optional
+        Seed of the design and of the per-sample turbulence seeds (default: the file's); the
+        same seed reproduces every sample bit for bit.
+    out : str or Path, optional
+        Run folder (default ``montecarlo-<file stem>``).
+    json_output : bool
+        Print the summary as one strict JSON object on stdout instead of the tables.
+    workers : int, optional
+        Local worker processes (default: the cores); at least 1.
+    dask : str, optional
+        A Dask scheduler address, or ``"local"`` for a local cluster, instead of local processes.
+    resume : str or Path, optional
+        Continue the interrupted run in this folder (same rocket, dispersions, n and seed).
+    require : iterable of str
+        Requirements such as ``"apogee_m.p05 > 3000"``, checked on the summary.
+    plots : bool
+        Write the landing, apogee and trajectory plots.
+    progress : bool, optional
+        Show a progress bar on stderr (default: when stderr is a terminal).
 
     Returns
     -------
     int
         Exit status: 0, 1 if a requirement fails, 130 if interrupted.
+
+    Raises
+    ------
+    GncsimInputError
+        For a bad file, option or requirement, before any flight.
     """
     requirements = [parse_requirement(r) for r in require]  # malformed → exit 2 before any flight
     if workers is not None and workers < 1:
@@ -131,10 +162,34 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
 
 def sweep_command(file: str | Path, params, *, json_output: bool = False, out: str | Path | None = None,
                   workers: int | None = None, progress: bool | None = None) -> int:
-    """``gncsim sweep FILE --param PATH=START:STOP:COUNT [--param ...] [--json] [--out DIR]``.
+    """``gncsim sweep FILE --param PATH=START:STOP:COUNT [--param ...] [--json] [--out DIR]``: fly a grid.
 
-    Writes ``sweep.parquet``, ``sweep.csv``, ``sweep.json`` and ``sweep.png`` into ``out`` (default
-    ``sweep-<file stem>``). Returns the exit status (0).
+    Parameters
+    ----------
+    file : str or Path
+        Rocket file (YAML).
+    params : sequence of str
+        One or two ``NAME=START:STOP:COUNT`` axes; NAME is a dispersion short name or a
+        rocket-file path (``environment.rail.elevation_deg``).
+    json_output : bool
+        Print the grid as one strict JSON object on stdout instead of the table.
+    out : str or Path, optional
+        Folder for ``sweep.parquet``, ``sweep.csv``, ``sweep.json`` and ``sweep.png``
+        (default ``sweep-<file stem>``).
+    workers : int, optional
+        Local worker processes.
+    progress : bool, optional
+        Show a progress bar on stderr (default: when stderr is a terminal).
+
+    Returns
+    -------
+    int
+        Exit status: 0.
+
+    Raises
+    ------
+    GncsimInputError
+        For a bad file or axis.
     """
     import pyarrow.csv as pacsv
     import pyarrow.parquet as pq

@@ -99,7 +99,15 @@ _LAYER_BASE_T, _LAYER_BASE_P = _build_layer_bases()
 
 
 class AtmosphereState(NamedTuple):
-    """Air properties at one or more altitudes (arrays of the altitudes' shape)."""
+    """Air properties at one or more altitudes (arrays of the altitudes' shape).
+
+    Attributes
+    ----------
+    pressure, temperature, density, speed_of_sound : ndarray
+        Static pressure (Pa), static temperature (K), density (kg/m³), speed of sound (m/s).
+    wind_east, wind_north : ndarray
+        Wind components the air moves toward, m/s.
+    """
 
     pressure: np.ndarray
     """Static pressure, Pa."""
@@ -116,7 +124,13 @@ class AtmosphereState(NamedTuple):
 
 
 class IsaState(NamedTuple):
-    """Standard-atmosphere properties returned by :func:`isa`."""
+    """Standard-atmosphere properties returned by :func:`isa`.
+
+    Attributes
+    ----------
+    temperature, pressure, density, speed_of_sound : ndarray
+        Temperature (K), pressure (Pa), density (kg/m³), speed of sound (m/s).
+    """
 
     temperature: np.ndarray
     """Temperature, K."""
@@ -191,6 +205,14 @@ def isa(altitude_m) -> IsaState:
     ------
     ValueError
         If an altitude is not finite or is outside [−2 km, 86 km].
+
+    Examples
+    --------
+    Sea level and the tropopause (11 km geometric):
+
+    >>> s = isa([0.0, 11000.0])
+    >>> s.temperature.round(2).tolist(), s.pressure.round(0).tolist(), s.density.round(4).tolist()
+    ([288.15, 216.77], [101325.0, 22700.0], [1.225, 0.3648])
     """
     z = np.asarray(altitude_m, dtype=float)
     if not np.all(np.isfinite(z)):

@@ -56,6 +56,14 @@ def wind_components(speed, direction_deg):
     (ndarray, ndarray)
         ``(wind_east, wind_north)`` = (−s sin θ, −s cos θ), the components the
         air moves *towards*.
+
+    Examples
+    --------
+    A 10 m/s wind from the East blows toward the West:
+
+    >>> east, north = wind_components(10.0, 90.0)
+    >>> float(east), abs(float(north)) < 1e-12
+    (-10.0, True)
     """
     s = np.asarray(speed, dtype=float)
     th = np.radians(np.asarray(direction_deg, dtype=float))

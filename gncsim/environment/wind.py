@@ -30,7 +30,7 @@ class WindModel:
     shear_exponent : float
         α of eq. (8).
     direction : float
-        θ0, rad, direction the wind blows toward, counter-clockwise from East (eq. 10).
+        θ0 of eq. (10), rad: the direction the wind blows toward, counter-clockwise from East.
     veer : float
         k of eq. (9), rad.
     veer_limit : float

@@ -119,7 +119,7 @@ class BatchResult:
         return L.FAILURE_REASONS[int(self.events[i, L.E_FAILURE])]
 
     def static_margin_at_rail_exit(self, i: int = 0) -> float:
-        """Static margin at rail exit (Mach and mass at that instant), calibres."""
+        """Static margin at rail exit (Mach and mass at that instant, the CG of eq. (17)), calibres."""
         rocket = self.plant.model.rocket
         mach = self.event("rail_exit_mach", i)
         mass = self.event("rail_exit_mass", i)

@@ -1,4 +1,4 @@
-"""Mass model: wet and dry mass properties, interpolated with mass (eqs. 17–18)."""
+"""Mass model: wet and dry mass properties, interpolated with mass by eqs. (17)–(18)."""
 
 from __future__ import annotations
 
