@@ -92,11 +92,13 @@ def _file_kind(path: Path) -> str:
     :func:`gncsim.dispersion.study.load_study`), ``"dispersed"`` for a rocket file with a
     ``dispersions:`` section, else ``"rocket"``."""
     from .config.loader import read_yaml_with_lines
+    from .errors import GncsimInputError
     from .textfile import read_user_text
 
-    if not path.is_file():
-        return "rocket"  # the rocket-file loader reports it
-    data, _ = read_yaml_with_lines(read_user_text(path, "file"), path)
+    try:
+        data, _ = read_yaml_with_lines(read_user_text(path, "file"), path)
+    except GncsimInputError:
+        return "rocket"  # unreadable: the rocket-file loader reports it in its own words
     if isinstance(data, dict) and "rocket" in data and "body" not in data:
         return "montecarlo"
     return "dispersed" if isinstance(data, dict) and "dispersions" in data else "rocket"
