@@ -119,3 +119,12 @@ def test_a_malformed_monte_carlo_file_exits_2(tmp_path, body):
     mc.write_text(body)
     line = _one_error_line(_validate(mc))
     assert line.startswith(f"error: {mc}")
+
+
+@pytest.mark.parametrize("content", [b"\xff\xfe not text", b"rocket: [\n", b"", None], ids=["not-utf8", "syntax",
+                                                                                           "empty", "missing"])
+def test_an_unreadable_file_exits_2_with_one_line(tmp_path, content):
+    p = tmp_path / "file.yaml"
+    if content is not None:
+        p.write_bytes(content)
+    assert _one_error_line(_validate(p)).startswith(f"error: {p}")
