@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["plot_flight", "attitude_angles", "unwrap_deg", "equal_scale_3d", "FLIGHT_PLOTS"]
+__all__ = ["plot_flight", "attitude_angles", "roll_angle", "unwrap_deg", "equal_scale_3d", "FLIGHT_PLOTS"]
 
 #: Figures written by :func:`plot_flight`, in order.
 FLIGHT_PLOTS = ("altitude", "speed_mach", "attitude", "trajectory_3d", "ground_track")
@@ -45,6 +45,45 @@ def unwrap_deg(angle_deg) -> np.ndarray:
     ok = np.isfinite(a)
     a[ok] = np.degrees(np.unwrap(np.radians(a[ok])))
     return a
+
+
+def roll_angle(time_s, p_radps) -> np.ndarray:
+    """Roll angle about the body axis, deg: the integral of the body roll rate p from the first row.
+
+    Unlike the roll of :func:`attitude_angles`, it has no singularity when the nose
+    passes near the vertical (a rocket leaving a vertical rail), and it never wraps:
+    a spinning rocket gives a steadily growing angle.
+
+    Parameters
+    ----------
+    time_s : array_like (N,)
+        Times of the rows, s.
+    p_radps : array_like (N,)
+        Body roll rate p, rad/s. NaN rows (no attitude under a parachute) are NaN in
+        the result and add nothing; the angle carries on after a gap.
+
+    Returns
+    -------
+    ndarray (N,)
+        ∫ p dt by the trapezoidal rule over the rows, in degrees, 0 at the first
+        finite row.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> roll_angle([0.0, 1.0, 2.0, 3.0], np.radians([360.0, 360.0, np.nan, 360.0])).tolist()
+    [0.0, 360.0, nan, 360.0]
+    """
+    t = np.asarray(time_s, dtype=float)
+    p = np.asarray(p_radps, dtype=float)
+    ok = np.flatnonzero(np.isfinite(p))
+    out = np.full(p.shape, np.nan)
+    if ok.size:
+        tk, pk = t[ok], p[ok]
+        steps = np.diff(tk) * (pk[1:] + pk[:-1]) / 2
+        steps[np.diff(ok) > 1] = 0.0  # across a gap the rate is unknown: no step
+        out[ok] = np.degrees(np.concatenate([[0.0], np.cumsum(steps)]))
+    return out
 
 
 def attitude_angles(q) -> np.ndarray:
@@ -165,8 +204,8 @@ def plot_flight(log, out_dir: str | Path, title: str = "") -> list[Path]:
     -------
     list of Path
         ``altitude.png`` (with the phases), ``speed_mach.png``, ``attitude.png``
-        (nose elevation and heading, angle of attack, unwrapped roll angle in
-        turns, body rates; see :func:`attitude_angles`), ``trajectory_3d.png``
+        (nose elevation and heading of :func:`attitude_angles`, angle of attack,
+        the roll angle of :func:`roll_angle` in turns, body rates), ``trajectory_3d.png``
         (equal scales on the three axes) and ``ground_track.png``.
     """
     from matplotlib.figure import Figure
@@ -215,8 +254,8 @@ def plot_flight(log, out_dir: str | Path, title: str = "") -> list[Path]:
     a1.set_ylabel("deg")
     a1.legend(fontsize=8, loc="best")
     a1.grid(alpha=0.3)
-    a2.plot(t, ang[:, 2] / 360.0, color="C4", lw=1)
-    a2.set_ylabel("roll angle [turns]")
+    a2.plot(t, roll_angle(t, log["p_radps"]) / 360.0, color="C4", lw=1)
+    a2.set_ylabel("roll angle ∫p dt [turns]")
     a2.grid(alpha=0.3)
     for col, name in (("p_radps", "p (roll)"), ("q_radps", "q (pitch)"), ("r_radps", "r (yaw)")):
         a3.plot(t, np.degrees(log[col]), label=name, lw=1)

@@ -12,7 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gncsim.analysis.plots import FLIGHT_PLOTS, _phase_marks, attitude_angles, equal_scale_3d, plot_flight, unwrap_deg
+from gncsim.analysis.plots import (
+    FLIGHT_PLOTS,
+    _phase_marks,
+    attitude_angles,
+    equal_scale_3d,
+    plot_flight,
+    roll_angle,
+    unwrap_deg,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -79,11 +87,24 @@ def test_calisto_on_the_rail_and_its_roll_is_the_integral_of_p(calisto_result):
     ang = attitude_angles(np.column_stack([log[c] for c in ("q0", "q1", "q2", "q3")]))
     assert ang[0] == pytest.approx([85.0, 0.0, 0.0], abs=1e-9)
     up = t <= s["apogee_time_s"]
-    p = log["p_radps"][up]
-    integral = np.concatenate([[0.0], np.cumsum(np.diff(t[up]) * (p[1:] + p[:-1]) / 2)])
+    integral = np.radians(roll_angle(t[up], log["p_radps"][up]))
     roll = np.radians(ang[up, 2] - ang[0, 2])
     assert integral[-1] > 40 * 2 * math.pi  # more than 40 turns: a wrapped trace would be a band
     assert np.max(np.abs(roll - integral)) < 1e-3 * integral[-1]
+
+
+@pytest.mark.parametrize("rate_dps", [0.0, 90.0, -1270.0])
+def test_roll_angle_of_a_steady_spin_with_gaps(rate_dps):
+    t = np.linspace(0.0, 10.0, 1001)
+    p = np.full_like(t, np.radians(rate_dps))
+    gap = (t > 4.0) & (t < 5.0)
+    p[gap] = np.nan
+    roll = roll_angle(t, p)
+    assert np.isnan(roll[gap]).all()
+    before, after = t <= 4.0, t >= 5.0
+    assert roll[before] == pytest.approx(rate_dps * t[before], abs=1e-9)
+    # the gap adds nothing: after it the angle carries on from where it stopped
+    assert roll[after] == pytest.approx(rate_dps * (t[before][-1] + t[after] - t[after][0]), abs=1e-9)
 
 
 def _read_png(p: Path) -> bytes:
