@@ -10,7 +10,6 @@ starts fast.
 from __future__ import annotations
 
 import json
-import math
 import sys
 from pathlib import Path
 from typing import List, Optional
@@ -30,25 +29,10 @@ def _fail_input(exc) -> None:
     raise typer.Exit(EXIT_INPUT)
 
 
-def _json_default(v):
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if hasattr(v, "tolist"):
-        return v.tolist()
-    return str(v)
-
-
 def _print_json(obj) -> None:
-    def clean(o):
-        if isinstance(o, float) and not math.isfinite(o):
-            return None
-        if isinstance(o, dict):
-            return {k: clean(v) for k, v in o.items()}
-        if isinstance(o, (list, tuple)):
-            return [clean(v) for v in o]
-        return o
+    from .jsonsafe import dumps
 
-    sys.stdout.write(json.dumps(clean(obj), default=_json_default) + "\n")
+    sys.stdout.write(dumps(obj) + "\n")
 
 
 @app.command()
@@ -83,7 +67,9 @@ def fly(
         flog = result.flight_log()
         written.append(flog.to_csv(out_dir / "log.csv"))
         written.append(flog.to_parquet(out_dir / "log.parquet"))
-        (out_dir / "summary.json").write_text(json.dumps(summary, default=_json_default, indent=2) + "\n")
+        from .jsonsafe import dumps
+
+        (out_dir / "summary.json").write_text(dumps(summary, indent=2) + "\n")
         written.append(out_dir / "summary.json")
     if plots:
         from .analysis.plots import plot_flight
@@ -101,12 +87,48 @@ def fly(
         raise typer.Exit(EXIT_DIVERGED)
 
 
+def _file_kind(path: Path) -> str:
+    """``"montecarlo"`` for a Monte Carlo file (it names a ``rocket:`` and has no ``body:``, the rule of
+    :func:`gncsim.dispersion.study.load_study`), ``"dispersed"`` for a rocket file with a
+    ``dispersions:`` section, else ``"rocket"``."""
+    from .config.loader import read_yaml_with_lines
+    from .errors import GncsimInputError
+    from .textfile import read_user_text
+
+    try:
+        data, _ = read_yaml_with_lines(read_user_text(path, "file"), path)
+    except GncsimInputError:
+        return "rocket"  # unreadable: the rocket-file loader reports it in its own words
+    if isinstance(data, dict) and "rocket" in data and "body" not in data:
+        return "montecarlo"
+    return "dispersed" if isinstance(data, dict) and "dispersions" in data else "rocket"
+
+
+def _validate_dispersions(path: Path) -> Path:
+    """Check the dispersions of a Monte Carlo file or a rocket file against the rocket, print their
+    OK line and return the rocket file's path."""
+    from .dispersion.study import load_study
+
+    study = load_study(path)
+    k = len(study.parameters)
+    text = f"{k} dispersed parameter{'' if k == 1 else 's'} ({', '.join(study.names) or 'none'}), {study.sampling} sampling"
+    if study.source == study.loaded.path:
+        typer.echo(f"{path}: OK — dispersions: {text}")
+    else:
+        typer.echo(f"{path}: OK — Monte Carlo file: {text}, "
+                   f"{study.samples if study.samples is not None else 'default'} samples, "
+                   f"seed {study.seed if study.seed is not None else 'random'}; its rocket file is {study.loaded.path}")
+    return study.loaded.path
+
+
 @app.command()
-def validate(rocket: Path = typer.Argument(..., help="Rocket file (YAML).")) -> None:
-    """Check a rocket file and report the first problem, or OK."""
+def validate(rocket: Path = typer.Argument(..., help="Rocket file, or Monte Carlo file naming one (YAML).")) -> None:
+    """Check a rocket file, or a Monte Carlo file and its rocket, and report the first problem, or OK."""
     from .errors import GncsimInputError
 
     try:
+        if _file_kind(rocket) != "rocket":
+            rocket = _validate_dispersions(rocket)  # then the rocket file it names, as below
         from .build import load_model
 
         model = load_model(rocket)
@@ -297,8 +319,20 @@ def schema() -> None:
     sys.stdout.write(json.dumps(RocketFile.model_json_schema(), indent=2) + "\n")
 
 
+def _use_file_backend() -> None:
+    """The command writes PNG files and opens no window: matplotlib's Agg backend, set
+    before matplotlib is imported (the library modules draw on Figure objects and never
+    choose a backend themselves)."""
+    import os
+
+    os.environ["MPLBACKEND"] = "Agg"
+    if "matplotlib" in sys.modules:  # imported by a caller of main()
+        sys.modules["matplotlib"].use("Agg")
+
+
 def main() -> None:
     """Entry point of the ``gncsim`` script."""
+    _use_file_backend()
     app()
 
 

@@ -8,15 +8,13 @@ options and exits with the status they return: 0 when done, 1 when a
 
 from __future__ import annotations
 
-import json
-import math
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from ..analysis.statistics import summarize
+from ..console import console, text_table
 from ..errors import GncsimInputError
+from ..jsonsafe import dumps, json_safe
 from .batch import OUTCOME_KEYS, fly_logged
 from .requirements import check_requirements, parse_requirement
 from .runner import design, run_montecarlo
@@ -33,19 +31,6 @@ _TABLE_OUTCOMES = ("apogee_m", "apogee_time_s", "max_speed_mps", "max_mach", "ma
                    "landing_north_m", "landing_radius_m")
 
 
-def _clean(obj):
-    """NaN/inf → None, numpy scalars → Python, so that the JSON is strict."""
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, (np.floating, float)):
-        return float(obj) if math.isfinite(obj) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    return obj
-
-
 def montecarlo_outputs(run, *, plots: bool = True) -> dict:
     """Summary, ellipses, confidence intervals and plots of a run, written to its directory.
 
@@ -59,7 +44,7 @@ def montecarlo_outputs(run, *, plots: bool = True) -> dict:
     summary = {"n": summary.pop("n"), "n_failed": summary.pop("n_failed"), "n_planned": run.n, "seed": run.seed,
                "sampling": run.study.sampling, "interrupted": run.interrupted, "directory": str(run.directory),
                "parameters": run.study.names, **summary}
-    summary = _clean(summary)
+    summary = json_safe(summary)
     store = ResultStore.open(run.directory)
     store.write_json("summary.json", summary)
     if plots:
@@ -79,33 +64,27 @@ def montecarlo_outputs(run, *, plots: bool = True) -> dict:
     return summary
 
 
-def _print_summary(summary: dict, console) -> None:
-    from rich.table import Table
-
-    t = Table(title=f"Monte Carlo: {summary['n']} samples, {summary['n_failed']} failed (seed {summary['seed']})")
-    t.add_column("outcome")
-    for k in ("mean", "std", "min", "p01", "p05", "p50", "p95", "p99", "max"):
-        t.add_column(k, justify="right")
+def _print_summary(summary: dict, con) -> None:
+    stats = ("mean", "std", "min", "p01", "p05", "p50", "p95", "p99", "max")
     fmt = lambda v: "—" if v is None else f"{v:.5g}"  # noqa: E731
-    for name in _TABLE_OUTCOMES:
-        s = summary.get(name)
-        if s:
-            t.add_row(name, *[fmt(s[k]) for k in ("mean", "std", "min", "p01", "p05", "p50", "p95", "p99", "max")])
-    console.print(t)
+    rows = [(name, *[fmt(summary[name][k]) for k in stats]) for name in _TABLE_OUTCOMES if summary.get(name)]
+    t = text_table([("outcome", "left")] + [(k, "right") for k in stats], rows,
+                   title=f"Monte Carlo: {summary['n']} samples, {summary['n_failed']} failed (seed {summary['seed']})")
+    con.print(t)
     lvl = summary.get("confidence_level", 0.95)
     for name in ("apogee_m", "landing_radius_m"):
         s = summary.get(name) or {}
         ci = s.get("ci") or {}
         parts = [f"{k} [{v[0]:.5g}, {v[1]:.5g}]" for k, v in ci.items() if v]
         if parts:
-            console.print(f"{lvl:.0%} confidence, {name}: " + "; ".join(parts))
+            con.print(f"{lvl:.0%} confidence, {name}: " + "; ".join(parts))
     for el in summary.get("landing_ellipses", []):
-        console.print(f"landing ellipse {el['probability']:.0%}: centre ({el['center_east']:.1f} E, "
+        con.print(f"landing ellipse {el['probability']:.0%}: centre ({el['center_east']:.1f} E, "
                       f"{el['center_north']:.1f} N) m, semi-axes {el['semi_major']:.1f} × {el['semi_minor']:.1f} m, "
                       f"major axis {el['angle_deg']:.1f}° from East, holds {el['coverage']:.1%} of the samples")
     if summary.get("failures"):
         for reason, count in summary["failures"].items():
-            console.print(f"[yellow]{count} failed:[/yellow] {reason}")
+            con.print(f"[yellow]{count} failed:[/yellow] {reason}")
 
 
 def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | None = None,
@@ -113,15 +92,44 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
                        dask: str | None = None, resume: str | Path | None = None, require=(),
                        plots: bool = True, progress: bool | None = None) -> int:
     """``gncsim montecarlo FILE --n N [--seed S] [--out DIR] [--json] [--workers N] [--dask ADDRESS|local]
-    [--resume DIR] [--require EXPR]...``
+    [--resume DIR] [--require EXPR]...``: run, summarise, plot and print a Monte Carlo analysis.
+
+    Parameters
+    ----------
+    file : str or Path
+        A rocket file with a ``dispersions:`` section, or a Monte Carlo file naming a rocket file.
+    n : int, optional
+        Number of samples (default: the file's ``samples``, else 100).
+    seed : int, optional
+        Seed of the design and of the per-sample turbulence seeds (default: the file's); the
+        same seed reproduces every sample bit for bit.
+    out : str or Path, optional
+        Run folder (default ``montecarlo-<file stem>``).
+    json_output : bool
+        Print the summary as one strict JSON object on stdout instead of the tables.
+    workers : int, optional
+        Local worker processes (default: the cores); at least 1.
+    dask : str, optional
+        A Dask scheduler address, or ``"local"`` for a local cluster, instead of local processes.
+    resume : str or Path, optional
+        Continue the interrupted run in this folder (same rocket, dispersions, n and seed).
+    require : iterable of str
+        Requirements such as ``"apogee_m.p05 > 3000"``, checked on the summary.
+    plots : bool
+        Write the landing, apogee and trajectory plots.
+    progress : bool, optional
+        Show a progress bar on stderr (default: when stderr is a terminal).
 
     Returns
     -------
     int
         Exit status: 0, 1 if a requirement fails, 130 if interrupted.
-    """
-    from rich.console import Console
 
+    Raises
+    ------
+    GncsimInputError
+        For a bad file, option or requirement, before any flight.
+    """
     requirements = [parse_requirement(r) for r in require]  # malformed → exit 2 before any flight
     if workers is not None and workers < 1:
         raise GncsimInputError(f"--workers must be at least 1, got {workers}", field="--workers")
@@ -129,7 +137,7 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
     if progress is None:
         progress = sys.stderr.isatty()
     run = run_montecarlo(study, n, seed=seed, out=out, workers=workers, dask=dask, resume=resume, progress=progress)
-    err = Console(stderr=True)
+    err = console(stderr=True)
     if run.table is None:
         err.print(f"interrupted before any sample finished; resume with --resume {run.directory}")
         return 130
@@ -139,13 +147,13 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
         summary["requirements"] = [{"requirement": r.requirement.text, "value": r.value, "passed": r.passed,
                                     "margin": r.margin} for r in results]
     if json_output:
-        sys.stdout.write(json.dumps(_clean(summary)) + "\n")
+        sys.stdout.write(dumps(summary) + "\n")
     else:
-        con = Console()
+        con = console()
         _print_summary(summary, con)
         con.print(f"results: {run.directory}/results.parquet, results.csv, summary.json, plots")
     for r in results:
-        (err if json_output else Console()).print(r.message(), markup=False, highlight=False)
+        (err if json_output else console()).print(r.message(), markup=False, highlight=False)
     if run.interrupted:
         err.print(f"interrupted: {run.n_done} of {run.n} samples are saved; continue with --resume {run.directory}")
         return 130
@@ -154,15 +162,37 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
 
 def sweep_command(file: str | Path, params, *, json_output: bool = False, out: str | Path | None = None,
                   workers: int | None = None, progress: bool | None = None) -> int:
-    """``gncsim sweep FILE --param PATH=START:STOP:COUNT [--param ...] [--json] [--out DIR]``.
+    """``gncsim sweep FILE --param PATH=START:STOP:COUNT [--param ...] [--json] [--out DIR]``: fly a grid.
 
-    Writes ``sweep.parquet``, ``sweep.csv``, ``sweep.json`` and ``sweep.png`` into ``out`` (default
-    ``sweep-<file stem>``). Returns the exit status (0).
+    Parameters
+    ----------
+    file : str or Path
+        Rocket file (YAML).
+    params : sequence of str
+        One or two ``NAME=START:STOP:COUNT`` axes; NAME is a dispersion short name or a
+        rocket-file path (``environment.rail.elevation_deg``).
+    json_output : bool
+        Print the grid as one strict JSON object on stdout instead of the table.
+    out : str or Path, optional
+        Folder for ``sweep.parquet``, ``sweep.csv``, ``sweep.json`` and ``sweep.png``
+        (default ``sweep-<file stem>``).
+    workers : int, optional
+        Local worker processes.
+    progress : bool, optional
+        Show a progress bar on stderr (default: when stderr is a terminal).
+
+    Returns
+    -------
+    int
+        Exit status: 0.
+
+    Raises
+    ------
+    GncsimInputError
+        For a bad file or axis.
     """
     import pyarrow.csv as pacsv
     import pyarrow.parquet as pq
-    from rich.console import Console
-    from rich.table import Table
 
     axes = [parse_sweep_param(p) for p in params]
     if progress is None:
@@ -181,28 +211,22 @@ def sweep_command(file: str | Path, params, *, json_output: bool = False, out: s
         row["reason"] = str(result.column("reason")[i])
         row.update({k: float(result.column(k)[i]) for k in OUTCOME_KEYS})
         points.append(row)
-    payload = _clean({"parameters": [{"name": a.name, "start": a.start, "stop": a.stop, "count": a.count}
-                                     for a in result.axes], "n": len(points),
-                      "n_failed": sum(p["status"] != "ok" for p in points), "points": points,
-                      "directory": str(out)})
-    (out / "sweep.json").write_text(json.dumps(payload, indent=2))
+    payload = json_safe({"parameters": [{"name": a.name, "start": a.start, "stop": a.stop, "count": a.count}
+                                        for a in result.axes], "n": len(points),
+                         "n_failed": sum(p["status"] != "ok" for p in points), "points": points,
+                         "directory": str(out)})
+    (out / "sweep.json").write_text(dumps(payload, indent=2))
     from ..analysis.dispersion_plots import plot_sweep
 
     plot_sweep(result, out / "sweep.png")
     if json_output:
-        sys.stdout.write(json.dumps(payload) + "\n")
+        sys.stdout.write(dumps(payload) + "\n")
     else:
-        t = Table(title=f"Sweep of {', '.join(a.name for a in result.axes)} ({len(points)} points)")
-        for a in result.axes:
-            t.add_column(a.name, justify="right")
-        for k in shown:
-            t.add_column(k, justify="right")
-        t.add_column("status")
-        for p in payload["points"]:
-            t.add_row(*[f"{p[a.name]:.5g}" for a in result.axes],
-                      *["—" if p[k] is None else f"{p[k]:.5g}" for k in shown],
-                      p["status"] + (f" ({p['reason']})" if p["reason"] else ""))
-        con = Console()
+        columns = [(a.name, "right") for a in result.axes] + [(k, "right") for k in shown] + [("status", "left")]
+        rows = [(*[f"{p[a.name]:.5g}" for a in result.axes], *["—" if p[k] is None else f"{p[k]:.5g}" for k in shown],
+                 p["status"] + (f" ({p['reason']})" if p["reason"] else "")) for p in payload["points"]]
+        t = text_table(columns, rows, title=f"Sweep of {', '.join(a.name for a in result.axes)} ({len(points)} points)")
+        con = console()
         con.print(t)
         con.print(f"results: {out}/sweep.parquet, sweep.csv, sweep.json, sweep.png")
     return 0

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dynamics import layout as L
+from ..jsonsafe import json_safe
 
 __all__ = ["FlightLog", "BatchResult", "SUMMARY_KEYS"]
 
@@ -118,7 +119,7 @@ class BatchResult:
         return L.FAILURE_REASONS[int(self.events[i, L.E_FAILURE])]
 
     def static_margin_at_rail_exit(self, i: int = 0) -> float:
-        """Static margin at rail exit (Mach and mass at that instant), calibres."""
+        """Static margin at rail exit (Mach and mass at that instant, the CG of eq. (17)), calibres."""
         rocket = self.plant.model.rocket
         mach = self.event("rail_exit_mach", i)
         mass = self.event("rail_exit_mass", i)
@@ -165,4 +166,4 @@ class BatchResult:
         out["status"] = "failed" if reason else "ok"
         out["reason"] = reason
         out["final_phase"] = L.PHASE_NAMES[int(self.phases[i])]
-        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()}
+        return json_safe(out)
