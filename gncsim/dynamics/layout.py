@@ -58,10 +58,71 @@ def param_index(name: str) -> int:
     return PARAM_NAMES.index(name)
 
 
-# export each index as a module constant, e.g. P_M_WET
-for _i, _n in enumerate(PARAM_NAMES):
-    globals()["P_" + _n.upper()] = _i
-P_CHUTE0 = param_index("chute0_cda")
+# One constant per column, written out so that grep, editors and type checkers see them
+# (tests/dynamics/test_layout.py checks them against PARAM_NAMES).
+P_M_WET = 0
+P_M_DRY = 1
+P_XCG_WET = 2
+P_XCG_DRY = 3
+P_IXX_WET = 4
+P_IYY_WET = 5
+P_IZZ_WET = 6
+P_IXY_WET = 7
+P_IXZ_WET = 8
+P_IYZ_WET = 9
+P_IXX_DRY = 10
+P_IYY_DRY = 11
+P_IZZ_DRY = 12
+P_IXY_DRY = 13
+P_IXZ_DRY = 14
+P_IYZ_DRY = 15
+P_T_IGNITION = 16
+P_THRUST_SCALE = 17
+P_TIME_SCALE = 18
+P_IMPULSE = 19
+P_BURN_TIME = 20
+P_RAIL_LENGTH = 21
+P_RAIL_EX = 22
+P_RAIL_EY = 23
+P_RAIL_EZ = 24
+P_Z_GROUND = 25
+P_GRAVITY = 26
+P_WIND_U0 = 27
+P_WIND_ZREF = 28
+P_WIND_ALPHA = 29
+P_WIND_THETA0 = 30
+P_WIND_VEER = 31
+P_WIND_VEER_LIMIT = 32
+P_TURB_KW = 33
+P_TURB_INTENSITY = 34
+P_K_CA = 35
+P_K_CN = 36
+P_K_CM = 37
+P_REF_AREA = 38
+P_REF_LENGTH = 39
+P_DT = 40
+P_DT_DESCENT = 41
+P_T_MAX = 42
+P_STOP_AT_APOGEE = 43
+P_N_CHUTES = 44
+P_CHUTE0_CDA = 45
+P_CHUTE0_TRIGGER = 46
+P_CHUTE0_VALUE = 47
+P_CHUTE0_DELAY = 48
+P_CHUTE1_CDA = 49
+P_CHUTE1_TRIGGER = 50
+P_CHUTE1_VALUE = 51
+P_CHUTE1_DELAY = 52
+P_CHUTE2_CDA = 53
+P_CHUTE2_TRIGGER = 54
+P_CHUTE2_VALUE = 55
+P_CHUTE2_DELAY = 56
+P_CHUTE3_CDA = 57
+P_CHUTE3_TRIGGER = 58
+P_CHUTE3_VALUE = 59
+P_CHUTE3_DELAY = 60
+#: First column of parachute 0; parachute k starts CHUTE_STRIDE·k columns later.
+P_CHUTE0 = P_CHUTE0_CDA
 CHUTE_STRIDE = 4
 
 #: Parachute trigger kinds.
@@ -77,10 +138,41 @@ EVENT_NAMES = (
     "end_time", "failure",
 ) + tuple(f"chute{k}_trigger_time" for k in range(MAX_CHUTES)) + tuple(f"chute{k}_open_time" for k in range(MAX_CHUTES))
 N_EVENTS = len(EVENT_NAMES)
-for _i, _n in enumerate(EVENT_NAMES):
-    globals()["E_" + _n.upper()] = _i
-E_CHUTE_TRIGGER0 = EVENT_NAMES.index("chute0_trigger_time")
-E_CHUTE_OPEN0 = EVENT_NAMES.index("chute0_open_time")
+# one constant per event column (checked against EVENT_NAMES by the tests)
+E_RAIL_EXIT_TIME = 0
+E_RAIL_EXIT_SPEED = 1
+E_RAIL_EXIT_MACH = 2
+E_RAIL_EXIT_MASS = 3
+E_BURNOUT_TIME = 4
+E_BURNOUT_ALTITUDE = 5
+E_BURNOUT_SPEED = 6
+E_APOGEE_TIME = 7
+E_APOGEE_ALTITUDE = 8
+E_APOGEE_X = 9
+E_APOGEE_Y = 10
+E_LANDING_TIME = 11
+E_LANDING_X = 12
+E_LANDING_Y = 13
+E_LANDING_SPEED = 14
+E_LANDING_VZ = 15
+E_MAX_SPEED = 16
+E_MAX_SPEED_TIME = 17
+E_MAX_MACH = 18
+E_MAX_ACCEL = 19
+E_MAX_Q = 20
+E_END_TIME = 21
+E_FAILURE = 22
+E_CHUTE0_TRIGGER_TIME = 23
+E_CHUTE1_TRIGGER_TIME = 24
+E_CHUTE2_TRIGGER_TIME = 25
+E_CHUTE3_TRIGGER_TIME = 26
+E_CHUTE0_OPEN_TIME = 27
+E_CHUTE1_OPEN_TIME = 28
+E_CHUTE2_OPEN_TIME = 29
+E_CHUTE3_OPEN_TIME = 30
+#: Columns of parachute 0's trigger and opening times; parachute k is k columns later.
+E_CHUTE_TRIGGER0 = E_CHUTE0_TRIGGER_TIME
+E_CHUTE_OPEN0 = E_CHUTE0_OPEN_TIME
 
 #: Why a flight stopped early (``failure`` event value).
 FAILURE_REASONS = {
@@ -107,5 +199,46 @@ LOG_COLUMNS = (
     "density_kgpm3", "speed_of_sound_mps",
 )
 N_LOG = len(LOG_COLUMNS)
-for _i, _n in enumerate(LOG_COLUMNS):
-    globals()["L_" + _n.upper()] = _i
+# one constant per log column (checked against LOG_COLUMNS by the tests)
+L_TIME_S = 0
+L_PHASE = 1
+L_X_EAST_M = 2
+L_Y_NORTH_M = 3
+L_Z_ASL_M = 4
+L_ALTITUDE_AGL_M = 5
+L_VX_EAST_MPS = 6
+L_VY_NORTH_MPS = 7
+L_VZ_UP_MPS = 8
+L_U_BODY_MPS = 9
+L_V_BODY_MPS = 10
+L_W_BODY_MPS = 11
+L_Q0 = 12
+L_Q1 = 13
+L_Q2 = 14
+L_Q3 = 15
+L_P_RADPS = 16
+L_Q_RADPS = 17
+L_R_RADPS = 18
+L_MASS_KG = 19
+L_XCG_M = 20
+L_SPEED_MPS = 21
+L_AIRSPEED_MPS = 22
+L_MACH = 23
+L_ALPHA_DEG = 24
+L_DYNAMIC_PRESSURE_PA = 25
+L_AX_EAST_MPS2 = 26
+L_AY_NORTH_MPS2 = 27
+L_AZ_UP_MPS2 = 28
+L_ACCEL_MPS2 = 29
+L_THRUST_N = 30
+L_AERO_FX_N = 31
+L_AERO_FY_N = 32
+L_AERO_FZ_N = 33
+L_AERO_MX_NM = 34
+L_AERO_MY_NM = 35
+L_AERO_MZ_NM = 36
+L_WIND_EAST_MPS = 37
+L_WIND_NORTH_MPS = 38
+L_WIND_UP_MPS = 39
+L_DENSITY_KGPM3 = 40
+L_SPEED_OF_SOUND_MPS = 41
