@@ -195,7 +195,7 @@ def build_environment(loaded: LoadedRocket, geometry: RocketGeometry, nozzle_sta
                 f"the rail is shorter ({rail.length:g} m) than the distance from the nozzle to the upper button "
                 f"({abs(nozzle_station - rail.button_station):g} m)", "environment", "rail", "length")
     return Environment(atmosphere, wind, site, Rail(travel, math.radians(rail.elevation_deg),
-                                                     math.radians(rail.azimuth_deg)), env.gravity)
+                                                     math.radians(rail.azimuth_deg), rail.length), env.gravity)
 
 
 def build_model(loaded: LoadedRocket) -> FlightModel:

@@ -2,7 +2,8 @@
 
 :func:`evaluate_batch` turns sampled values into parameter rows (rebuilding
 the model from the edited rocket file for file parameters, see
-:mod:`.parameters`), groups the samples that share their tables into one
+:mod:`.parameters`; row parameters go through the parameter table,
+:func:`gncsim.flight.parameters.apply_values`), groups the samples that share their tables into one
 :class:`~gncsim.flight.plant.Plant`, flies each group with one
 :func:`~gncsim.flight.simulation.simulate` call, and returns the results
 as columns. A sample that cannot be built or that fails in flight is
@@ -20,12 +21,13 @@ from pydantic import ValidationError
 
 from ..build import build_model
 from ..config.loader import LoadedRocket, check_consistency
+from ..config.paths import set_value_at, without_paths
 from ..config.schema import RocketFile
 from ..errors import GncsimInputError
 from ..flight.log import SUMMARY_KEYS, FlightLog
-from ..flight.plant import Plant, pack_params
+from ..flight.parameters import apply_values, pack_params, row_only_paths
+from ..flight.plant import Plant
 from ..flight.simulation import simulate
-from .interdependence import apply_row_values
 
 __all__ = ["OUTCOME_KEYS", "evaluate_batch", "fly_logged", "table_key"]
 
@@ -33,35 +35,22 @@ __all__ = ["OUTCOME_KEYS", "evaluate_batch", "fly_logged", "table_key"]
 OUTCOME_KEYS = SUMMARY_KEYS + ("max_dynamic_pressure_pa", "burnout_altitude_m", "apogee_east_m", "apogee_north_m",
                                "landing_vertical_speed_mps", "end_time_s")
 
-_WIND_ROW_KEYS = ("speed", "direction_deg", "veer_deg", "veer_limit_deg")
-
-
 def table_key(cfg: RocketFile) -> str:
     """What the shared tables (aerodynamics, thrust curve, atmosphere, turbulence shape) depend on.
 
-    Two samples with the same key can fly in one plant; their other differences live in the parameter row.
+    The rocket file without the fields that reach only the parameter row
+    (:func:`gncsim.flight.parameters.row_only_paths`). Two samples with the same key can fly in one plant;
+    their other differences live in the parameter row.
     """
-    d = cfg.model_dump(mode="json")
-    wind = {k: v for k, v in d["environment"]["wind"].items() if k not in _WIND_ROW_KEYS}
-    if wind.get("turbulence"):
-        wind["turbulence"] = {k: v for k, v in wind["turbulence"].items() if k != "intensity"}
-    motor = {k: d["motor"][k] for k in ("file", "clip_time", "burn_time", "total_impulse")}
-    key = {"body": d["body"], "fins": d["fins"], "aero": d["aero"], "motor": motor, "wind": wind,
-           "atmosphere": d["environment"]["atmosphere"], "elevation": d["environment"]["site"]["elevation"]}
-    return json.dumps(key, sort_keys=True)
-
-
-def _set(data, path, value):
-    for key in path[:-1]:
-        data = data[key]
-    data[path[-1]] = value
+    d = without_paths(cfg.model_dump(mode="json"), row_only_paths())
+    return json.dumps(d, sort_keys=True)
 
 
 def _edited_model(study, edits: dict) -> tuple[object, str]:
     """Model and table key of the rocket file with ``edits`` (path → value) applied."""
     data = study.loaded.config.model_dump()
     for path, value in edits.items():
-        _set(data, path, float(value))
+        set_value_at(data, path, float(value))
     try:
         cfg = RocketFile.model_validate(data)
     except ValidationError as exc:
@@ -90,7 +79,6 @@ def _prepare(study, values: np.ndarray, seeds: np.ndarray):
     groups: dict[str, tuple[object, list[int]]] = {key0: (template, [])}
     params = study.parameters
     file_cols = [j for j, p in enumerate(params) if p.parameter.kind == "file"]
-    rail0 = float(study.loaded.config.environment.rail.length)
     for i in range(m):
         bad = [p.name for j, p in enumerate(params) if not p.parameter.interval.contains(float(values[i, j]))]
         if bad:
@@ -112,7 +100,7 @@ def _prepare(study, values: np.ndarray, seeds: np.ndarray):
                 continue
             rows[i] = pack_params(model_i)
         row_values = {p.name: float(values[i, j]) for j, p in enumerate(params) if p.parameter.kind == "row"}
-        problem = apply_row_values(rows[i], row_values, rail0)
+        problem = apply_values(rows[i], row_values, study.model if model_i is None else model_i)
         if problem:
             reasons[i] = problem
             continue

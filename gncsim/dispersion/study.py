@@ -1,7 +1,7 @@
 """A study: one rocket, its nominal model and its resolved uncertain parameters.
 
 :func:`load_study` reads a rocket file with a ``dispersions:`` section, or a
-Monte Carlo file that names a rocket file (:mod:`.config`), resolves every
+Monte Carlo file that names a rocket file (:mod:`gncsim.config.dispersions`), resolves every
 parameter name (:mod:`.parameters`) and checks every distribution against
 the quantity (:mod:`.distributions`). Every problem is a
 :class:`~gncsim.errors.GncsimInputError` naming the file, line and field.
@@ -20,7 +20,7 @@ from ..build import build_model
 from ..config.loader import LoadedRocket, format_path, line_of, load_rocket_file, read_yaml_with_lines
 from ..errors import GncsimInputError
 from ..flight.model import FlightModel
-from .config import DispersionsConfig, DistributionConfig, MonteCarloFile
+from ..config.dispersions import DispersionsConfig, DistributionConfig, MonteCarloFile
 from .distributions import Distribution, Gaussian, Uniform
 from .parameters import ResolvedParameter, resolve_parameter
 

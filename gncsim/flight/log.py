@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dynamics import layout as L
+from .parameters import row_mass_model
 
 __all__ = ["FlightLog", "BatchResult", "SUMMARY_KEYS"]
 
@@ -118,18 +119,15 @@ class BatchResult:
         return L.FAILURE_REASONS[int(self.events[i, L.E_FAILURE])]
 
     def static_margin_at_rail_exit(self, i: int = 0) -> float:
-        """Static margin at rail exit (Mach and mass at that instant), calibres."""
-        rocket = self.plant.model.rocket
+        """Static margin at rail exit (Mach and mass at that instant), calibres.
+
+        The CG is that of flight ``i``'s own (possibly dispersed) mass model, eq. (17).
+        """
         mach = self.event("rail_exit_mach", i)
         mass = self.event("rail_exit_mass", i)
         if not math.isfinite(mach):
             return math.nan
-        ix = L.param_index
-        p = self.plant.params[i]
-        span = p[ix("m_wet")] - p[ix("m_dry")]
-        f = min(max((mass - p[ix("m_dry")]) / span, 0.0), 1.0)
-        xcg = p[ix("xcg_dry")] + f * (p[ix("xcg_wet")] - p[ix("xcg_dry")])
-        return (rocket.aero.cp(mach) - xcg) / rocket.geometry.diameter
+        return self.plant.model.rocket.static_margin(mach, mass, row_mass_model(self.plant.params[i]))
 
     def summary(self, i: int = 0) -> dict:
         """Outcome of flight ``i``: :data:`SUMMARY_KEYS` plus status and parachute events."""

@@ -23,7 +23,8 @@ from ..vehicle.mass import MassModel
 from ..vehicle.motor import ThrustCurve
 from ..vehicle.parachute import Parachute
 
-__all__ = ["Rail", "Site", "Environment", "Rocket", "SimulationSettings", "FlightModel", "rail_attitude"]
+__all__ = ["Rail", "Site", "Environment", "Rocket", "SimulationSettings", "FlightModel", "rail_attitude",
+           "rail_direction", "rail_angles"]
 
 
 @dataclass(frozen=True)
@@ -48,17 +49,44 @@ class Rail:
         Angle above the horizon, rad.
     azimuth : float
         Heading, rad clockwise from North.
+    length : float, optional
+        The rail's length as the rocket file gives it, m (default: the travel). The travel is shorter when
+        the upper button sits forward of the nozzle.
     """
 
     travel: float
     elevation: float = math.pi / 2
     azimuth: float = 0.0
+    length: float | None = None
 
     @property
     def direction(self) -> np.ndarray:
-        """Unit vector along the rail, ENU."""
-        ce = math.cos(self.elevation)
-        return np.array([math.sin(self.azimuth) * ce, math.cos(self.azimuth) * ce, math.sin(self.elevation)])
+        """Unit vector along the rail, ENU (:func:`rail_direction`)."""
+        return rail_direction(self.elevation, self.azimuth)
+
+
+def rail_direction(elevation: float, azimuth: float) -> np.ndarray:
+    """Unit vector along a rail, ENU.
+
+    Parameters
+    ----------
+    elevation : float
+        Angle above the horizon, rad.
+    azimuth : float
+        Heading, rad clockwise from North.
+
+    Returns
+    -------
+    ndarray (3,)
+        ``(sin a cos e, cos a cos e, sin e)``; :func:`rail_angles` is its inverse.
+    """
+    ce = math.cos(elevation)
+    return np.array([math.sin(azimuth) * ce, math.cos(azimuth) * ce, math.sin(elevation)])
+
+
+def rail_angles(direction) -> tuple[float, float]:
+    """Elevation and azimuth (rad) of a unit vector along a rail, ENU: the inverse of :func:`rail_direction`."""
+    return math.asin(np.clip(direction[2], -1, 1)), math.atan2(direction[0], direction[1])
 
 
 def rail_attitude(rail: Rail) -> np.ndarray:
@@ -102,9 +130,14 @@ class Rocket:
         """θ of every fin panel, rad, set after set."""
         return np.array([a for fs in self.geometry.fin_sets for a in fs.angles])
 
-    def static_margin(self, mach: float, mass: float) -> float:
-        """(x_cp − x_cg)/d in calibres at ``mach`` and ``mass``."""
-        return (self.aero.cp(mach) - self.mass.cg(mass)) / self.geometry.diameter
+    def static_margin(self, mach: float, mass: float, mass_model: MassModel | None = None) -> float:
+        """(x_cp − x_cg)/d in calibres at ``mach`` and ``mass``.
+
+        The CG follows eq. (17) of ``mass_model`` (default: the rocket's own; a dispersed flight passes
+        the mass model of its parameter row).
+        """
+        mm = self.mass if mass_model is None else mass_model
+        return (self.aero.cp(mach) - mm.cg(mass)) / self.geometry.diameter
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,8 @@
 
 A :class:`Plant` is a batch of flights that share their tables (aerodynamics,
 thrust curve, atmosphere) and differ in a row of ``params`` each, plus their
-own turbulence draw. A single flight is a batch of one; a Monte Carlo run
+own turbulence draw. The row is packed by :func:`~gncsim.flight.parameters.pack_params`
+from the parameter table. A single flight is a batch of one; a Monte Carlo run
 edits rows of the same arrays.
 """
 
@@ -16,8 +17,8 @@ import numpy as np
 from ..dynamics import kernel as K
 from ..dynamics import layout as L
 from ..environment.wind import turbulence_samples
-from ..vehicle.parachute import TRIGGER_KINDS
 from .model import FlightModel, rail_attitude
+from .parameters import pack_params, row_rail
 
 __all__ = ["Plant", "pack_params"]
 
@@ -25,66 +26,6 @@ __all__ = ["Plant", "pack_params"]
 TABLE_TOP = 40_000.0
 #: Altitude step of the atmosphere table, m.
 ATMOSPHERE_STEP = 10.0
-
-
-def pack_params(model: FlightModel) -> np.ndarray:
-    """One ``params`` row (layout :data:`gncsim.dynamics.layout.PARAM_NAMES`) for ``model``."""
-    r, e, s = model.rocket, model.environment, model.settings
-    p = np.zeros(L.N_PARAMS)
-    ix = L.param_index
-
-    def put(name, value):
-        p[ix(name)] = value
-
-    mm = r.mass
-    put("m_wet", mm.wet_mass)
-    put("m_dry", mm.dry_mass)
-    put("xcg_wet", mm.wet_cg)
-    put("xcg_dry", mm.dry_cg)
-    for tag, tensor in (("wet", mm.wet_inertia), ("dry", mm.dry_inertia)):
-        put(f"Ixx_{tag}", tensor[0, 0])
-        put(f"Iyy_{tag}", tensor[1, 1])
-        put(f"Izz_{tag}", tensor[2, 2])
-        put(f"Ixy_{tag}", tensor[0, 1])
-        put(f"Ixz_{tag}", tensor[0, 2])
-        put(f"Iyz_{tag}", tensor[1, 2])
-    put("t_ignition", r.ignition_time)
-    put("thrust_scale", 1.0)
-    put("time_scale", 1.0)
-    put("impulse", r.motor.total_impulse)
-    put("burn_time", r.motor.burn_time)
-    d = e.rail.direction
-    put("rail_length", e.rail.travel)
-    put("rail_ex", d[0])
-    put("rail_ey", d[1])
-    put("rail_ez", d[2])
-    put("z_ground", e.site.elevation)
-    put("gravity", e.gravity)
-    w = e.wind
-    put("wind_u0", w.speed)
-    put("wind_zref", w.reference_height)
-    put("wind_alpha", w.shear_exponent)
-    put("wind_theta0", w.direction)
-    put("wind_veer", w.veer)
-    put("wind_veer_limit", w.veer_limit)
-    put("turb_kw", w.vertical_scale)
-    put("turb_intensity", w.turbulence_intensity)
-    put("k_ca", 1.0)
-    put("k_cn", 1.0)
-    put("k_cm", 1.0)
-    put("ref_area", r.aero.reference_area)
-    put("ref_length", r.aero.reference_length)
-    put("dt", s.dt)
-    put("dt_descent", s.dt_descent)
-    put("t_max", s.max_time)
-    put("stop_at_apogee", 1.0 if s.stop_at_apogee else 0.0)
-    put("n_chutes", len(r.parachutes))
-    for k, chute in enumerate(r.parachutes):
-        put(f"chute{k}_cda", chute.cd_area)
-        put(f"chute{k}_trigger", TRIGGER_KINDS.index(chute.trigger))
-        put(f"chute{k}_value", chute.trigger_value)
-        put(f"chute{k}_delay", chute.delay)
-    return p
 
 
 @dataclass
@@ -178,17 +119,12 @@ class Plant:
         The CG starts at the launch point (x = y = 0, z = site elevation), at
         rest, with body x along the rail.
         """
-        from .model import Rail
-
         ix = L.param_index
         n = self.n
         states = np.zeros((n, L.N_STATE))
         for i in range(n):
             prm = self.params[i]
-            d = np.array([prm[ix("rail_ex")], prm[ix("rail_ey")], prm[ix("rail_ez")]])
-            elev = math.asin(np.clip(d[2], -1, 1))
-            az = math.atan2(d[0], d[1])
-            c = rail_attitude(Rail(prm[ix("rail_length")], elev, az))
+            c = rail_attitude(row_rail(prm))
             states[i, 0:3] = (0.0, 0.0, prm[ix("z_ground")])
             states[i, 6:10] = K.quat_from_dcm_bi(c)
             states[i, 13] = prm[ix("m_wet")]

@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 from dispersion_helpers import CALISTO, write_mc
 
-from gncsim.dispersion.distributions import Gaussian, Interval, Uniform
-from gncsim.dispersion.parameters import PARAMETERS, parse_path, resolve_parameter
+from gncsim.dispersion.distributions import Gaussian, Uniform
+from gncsim.dispersion.parameters import resolve_parameter
+from gncsim.flight.parameters import PARAMETERS
+from gncsim.interval import Interval
 from gncsim.dispersion.study import load_study
 from gncsim.errors import GncsimInputError
 
@@ -26,7 +28,7 @@ def test_registry_covers_the_existing_paper_parameters():
                  "wet_pitch_inertia", "total_impulse", "burn_time", "ignition_time", "nose_length", "body_length",
                  "diameter", "chute0_cda", "parachute_cd_scale", "rail_length", "rail_elevation", "rail_azimuth",
                  "wind_speed", "wind_direction", "turbulence_intensity"):
-        assert name in PARAMETERS
+        assert name in PARAMETERS and PARAMETERS[name].kind != "fixed"
     assert not any("sensor" in n or "actuator" in n for n in PARAMETERS)
 
 
@@ -40,8 +42,11 @@ def test_nominal_values_and_aliases(rocket):
     p = resolve_parameter("fins[0].span", loaded, model)
     assert (p.kind, p.path, p.nominal) == ("file", ("fins", 0, "span"), 0.11)
     assert p.interval.lower == 0 and p.interval.lower_open
-    assert parse_path("mass.wet.inertia[1]") == ("mass", "wet", "inertia", 1)
-    assert parse_path("a..b") is None
+    g = resolve_parameter("environment.gravity", loaded, model)
+    assert (g.name, g.kind, g.nominal) == ("gravity", "row", loaded.config.environment.gravity)
+    assert resolve_parameter("diameter", loaded, model).nominal == loaded.config.body.diameter
+    ref = resolve_parameter("environment.wind.reference_height", loaded, model)   # packed, but shapes tables
+    assert (ref.kind, ref.nominal) == ("file", 10.0)
 
 
 @pytest.mark.parametrize("name, message", [
@@ -50,6 +55,8 @@ def test_nominal_values_and_aliases(rocket):
     ("fins[5].span", "does not exist"),
     ("chute3_cda", "has 2 parachute"),
     ("body.colour", "no such field"),
+    ("dt", "cannot be dispersed by this name; disperse simulation.dt instead"),
+    ("chute0_deployment", "cannot be dispersed by this name"),
 ])
 def test_unknown_names_are_refused(rocket, name, message):
     loaded, model = rocket

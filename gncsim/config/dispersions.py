@@ -15,9 +15,10 @@ or in a separate Monte Carlo file that names the rocket file::
         rail_elevation: {gaussian: 1.5, mean: 84}
         fins[0].span: {gaussian: 0.002}      # any numeric field by its path
 
-Parameter names are the short names of :mod:`gncsim.dispersion.parameters`
+Parameter names are the short names of the parameter table (:mod:`gncsim.flight.parameters`)
 or rocket-file paths. This module only checks the structure; the names and
-distributions are checked against the rocket by :mod:`gncsim.dispersion.study`.
+distributions are checked against the rocket by :mod:`gncsim.dispersion.study`. It lives with the
+rocket-file schema because a rocket file may carry a ``dispersions:`` section.
 """
 
 from __future__ import annotations
