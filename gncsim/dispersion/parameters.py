@@ -32,7 +32,7 @@ from ..config.loader import LoadedRocket, format_path
 from ..config.paths import field_type, parse_path, value_at
 from ..errors import GncsimInputError
 from ..flight.model import FlightModel
-from ..flight.parameters import PARAMETERS, ParameterUnavailable, by_path
+from ..flight.parameters import PARAMETERS, ParameterUnavailable, by_path, dispersible
 from ..interval import POSITIVE, Interval
 
 __all__ = ["ResolvedParameter", "resolve_parameter"]
@@ -78,7 +78,8 @@ def resolve_parameter(name: str, loaded: LoadedRocket, model: FlightModel, *, wh
     loaded : LoadedRocket
         The rocket file.
     model : FlightModel
-        Its nominal model (for nominal values of row parameters).
+        Its nominal model. The nominal value is the number the rocket file gives for the entry's path, else
+        the entry's ``read(model)`` (a CG derived from the propellant station, an impulse from the curve).
     where : dict, optional
         ``file``, ``line`` and ``field`` of the place the name was written, for errors.
 
@@ -102,10 +103,12 @@ def resolve_parameter(name: str, loaded: LoadedRocket, model: FlightModel, *, wh
         if path is not None:
             entry = by_path(path)
     if entry is not None:
-        try:
-            nominal = float(entry.read(model))
-        except ParameterUnavailable as exc:
-            raise fail(str(exc)) from None
+        nominal = _file_value(loaded, entry.path)
+        if nominal is None:
+            try:
+                nominal = float(entry.read(model))
+            except ParameterUnavailable as exc:
+                raise fail(str(exc)) from None
         return ResolvedParameter(entry.name, entry.kind, entry.path, nominal, entry.interval, entry.unit,
                                  entry.description)
     if path is None:
@@ -128,8 +131,21 @@ def resolve_parameter(name: str, loaded: LoadedRocket, model: FlightModel, *, wh
     return ResolvedParameter(format_path(path), "file", path, nominal, interval, "", "rocket-file field")
 
 
+def _file_value(loaded: LoadedRocket, path: tuple | None) -> float | None:
+    """The number the rocket file gives at ``path`` (None if it gives none: the model's value is used)."""
+    if path is None:
+        return None
+    try:
+        value = value_at(loaded.config, path)
+    except (KeyError, AttributeError):
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value)
+
+
 def _unknown(name: str, is_path: bool = False) -> str:
-    close = difflib.get_close_matches(name, [p.name for p in PARAMETERS.values() if p.kind != "fixed"], n=3)
+    close = difflib.get_close_matches(name, [p.name for p in dispersible()], n=3)
     hint = f"; did you mean {', '.join(close)}?" if close else ""
     if is_path:
         return f"unknown parameter {name!r}: no such field in the rocket file{hint}"

@@ -111,3 +111,18 @@ def test_dispersions_inside_the_rocket_file(tmp_path):
     with pytest.raises(GncsimInputError) as info:
         load_study(bad)
     assert info.value.line == len(text.splitlines()) + 4
+
+
+@pytest.mark.parametrize("elevation, azimuth, direction", [(84, 29, 57), (57, 3, 30), (85, 0, 0)])
+def test_nominal_values_are_the_numbers_of_the_file(write_rocket, rocket_text, elevation, azimuth, direction):
+    """The mean of a gaussian about the rocket's value is exactly what the file says, not a value re-derived
+    from the packed row (asin of the rail's unit vector is 1 ulp off for many angles)."""
+    from gncsim.build import build_model
+    from gncsim.config.loader import load_rocket_file
+
+    text = rocket_text.replace("elevation_deg: 85, azimuth_deg: 0", f"elevation_deg: {elevation}, azimuth_deg: {azimuth}")
+    text = text.replace("environment:\n", f"environment:\n  wind: {{speed: 3, direction_deg: {direction}}}\n", 1)
+    loaded = load_rocket_file(write_rocket(text))
+    model = build_model(loaded)
+    for name, value in (("rail_elevation", elevation), ("rail_azimuth", azimuth), ("wind_direction", direction)):
+        assert resolve_parameter(name, loaded, model).nominal == float(value)
