@@ -16,7 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 from pydantic.json_schema import SkipJsonSchema
 from pydantic_core import PydanticCustomError
 
-from ..dispersion.config import DispersionsConfig
+from .dispersions import DispersionsConfig
 
 __all__ = [
     "RocketFile", "BodyConfig", "NoseConfig", "TailConfig", "FinSetConfig", "MassState", "MassConfig",
