@@ -103,20 +103,33 @@ def fly(
 
 @app.command()
 def validate(rocket: Path = typer.Argument(..., help="Rocket file (YAML).")) -> None:
-    """Check a rocket file and report the first problem, or OK."""
+    """Check a rocket file and report the first problem, or OK (with a warning if the rocket is unstable)."""
     from .errors import GncsimInputError
 
     try:
-        from .build import load_model
+        from .build import build_model
+        from .config.loader import load_rocket_file
 
-        model = load_model(rocket)
+        loaded = load_rocket_file(rocket)
+        model = build_model(loaded)
+        r = model.rocket
+        margins = {which: r.static_margin(0.3, mass) for which, mass in (("wet", r.mass.wet_mass), ("dry", r.mass.dry_mass))}
+        for which, margin in margins.items():
+            if not math.isfinite(margin):
+                raise loaded.error(f"the static margin at Mach 0.3 ({which} mass) is not a number: check the mass, CG "
+                                   f"and geometry", "mass", which, "cg")
     except GncsimInputError as exc:
         _fail_input(exc)
-    r = model.rocket
-    typer.echo(f"{rocket}: OK — {r.name}: length {r.geometry.length:.3f} m, diameter {r.geometry.diameter:.4f} m, "
+    warnings = [loaded.error(f"static margin at Mach 0.3 is {margin:.2f} cal with the {which} mass: the CG is aft of "
+                             f"the CP and the rocket is unstable", "mass", which, "cg")
+                for which, margin in margins.items() if margin < 0]
+    typer.echo(f"{rocket}: OK{' (with warnings)' if warnings else ''} — {r.name}: length {r.geometry.length:.3f} m, "
+               f"diameter {r.geometry.diameter:.4f} m, "
                f"{sum(f.count for f in r.geometry.fin_sets)} fins, motor {r.motor.name} "
                f"({r.motor.total_impulse:.0f} N·s, {r.motor.burn_time:.2f} s), static margin at Mach 0.3 "
-               f"{r.static_margin(0.3, r.mass.wet_mass):.2f} cal, {len(r.parachutes)} parachute(s)")
+               f"{margins['wet']:.2f} cal, {len(r.parachutes)} parachute(s)")
+    for w in warnings:
+        typer.echo(f"warning: {w.format()}", err=True)
 
 
 def _aero_table_text(tables, title: str) -> str:

@@ -41,7 +41,7 @@ class GncsimInputError(Exception):
         if self.file:
             where = self.file + (f":{self.line}" if self.line else "") + ": "
         field = f"{self.field}: " if self.field else ""
-        return f"{where}{field}{self.message}"
+        return " ".join(f"{where}{field}{self.message}".splitlines())  # always one line
 
 
 class FlightDivergedError(RuntimeError):

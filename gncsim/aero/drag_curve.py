@@ -8,15 +8,15 @@ pressure still come from the estimator or DATCOM).
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import GncsimInputError
+from ..textfile import read_numeric_table
 
-__all__ = ["DragCurve", "load_drag_curve", "constant_drag_curve"]
+__all__ = ["MAX_MACH", "MAX_CD", "DragCurve", "load_drag_curve", "constant_drag_curve"]
 
 
 @dataclass(frozen=True)
@@ -37,32 +37,30 @@ def constant_drag_curve(cd: float) -> DragCurve:
     return DragCurve(np.array([0.0, 10.0]), np.array([cd, cd]), f"constant Cd {cd:g}")
 
 
+MAX_MACH = 30.0
+"""Highest Mach number accepted in a drag curve."""
+MAX_CD = 10.0
+"""Largest drag coefficient accepted in a drag curve (a flat plate is about 1.3)."""
+
+
 def load_drag_curve(path: str | Path) -> DragCurve:
-    """Read a ``mach,cd`` CSV; raises :class:`GncsimInputError` naming the file and line."""
+    """Read a ``mach,cd`` CSV; raises :class:`GncsimInputError` naming the file and line.
+
+    Mach must increase strictly from row to row, within 0 to :data:`MAX_MACH`;
+    Cd must lie within 0 to :data:`MAX_CD`. The file is read by
+    :func:`gncsim.textfile.read_numeric_table`.
+    """
     path = Path(path)
-    if not path.is_file():
-        raise GncsimInputError("drag curve file not found", file=path)
-    mach, cd, lines = [], [], []
-    text = path.read_text(errors="replace")
-    delim = "\t" if "\t" in text and "," not in text else ","
-    for n, row in enumerate(csv.reader(text.splitlines(), delimiter=delim), start=1):
-        if not row or not "".join(row).strip() or row[0].strip().startswith("#"):
-            continue
-        if len(row) < 2:
-            raise GncsimInputError(f"expected 'mach,cd', got {','.join(row)!r}", file=path, line=n)
-        try:
-            m, c = float(row[0]), float(row[1])
-        except ValueError:
-            if not mach:
-                continue
-            raise GncsimInputError(f"cannot read numbers from {','.join(row)!r}", file=path, line=n) from None
+    rows = read_numeric_table(path, "drag curve", ("mach", "cd"))
+    mach, cd = [], []
+    for row in rows:
+        m, c = row.values[:2]
+        if not 0.0 <= m <= MAX_MACH:
+            raise GncsimInputError(f"drag curve: Mach must be within 0 to {MAX_MACH:g}, got {m:g}", file=path, line=row.line)
         if mach and m <= mach[-1]:
-            raise GncsimInputError(f"Mach must increase ({mach[-1]:g} then {m:g})", file=path, line=n)
-        if not np.isfinite(c) or c < 0:
-            raise GncsimInputError(f"Cd must be finite and non-negative, got {c:g}", file=path, line=n)
+            raise GncsimInputError(f"drag curve: Mach must increase ({mach[-1]:g} then {m:g})", file=path, line=row.line)
+        if not 0.0 <= c <= MAX_CD:
+            raise GncsimInputError(f"drag curve: Cd must be within 0 to {MAX_CD:g}, got {c:g}", file=path, line=row.line)
         mach.append(m)
         cd.append(c)
-        lines.append(n)
-    if len(mach) < 1:
-        raise GncsimInputError("no (mach, cd) rows found", file=path)
     return DragCurve(np.array(mach), np.array(cd), str(path))

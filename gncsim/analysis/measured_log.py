@@ -53,7 +53,7 @@ from pathlib import Path
 import numpy as np
 
 from gncsim.errors import GncsimInputError
-from gncsim.textfile import read_user_text
+from gncsim.textfile import looks_numeric, read_user_text
 
 __all__ = [
     "FT_PER_M",
@@ -208,17 +208,11 @@ def parse_column_mapping(spec: str | Path) -> dict[str, str]:
         is_file = False
     out: dict[str, str] = {}
     if is_file:
-        text = path.read_text(encoding="utf-8-sig")
+        text = read_user_text(path, "column-mapping file", max_bytes=1 << 20)
         if path.suffix.lower() in (".yaml", ".yml"):
-            import yaml
+            from gncsim.config.loader import read_yaml_with_lines
 
-            try:
-                data = yaml.safe_load(text)
-            except yaml.YAMLError as exc:
-                mark = getattr(exc, "problem_mark", None)
-                raise GncsimInputError(
-                    f"not valid YAML: {exc}", file=path, line=(mark.line + 1) if mark else None
-                ) from exc
+            data, _ = read_yaml_with_lines(text, path)
             if data is None:
                 data = {}
             if not isinstance(data, dict):
@@ -230,7 +224,7 @@ def parse_column_mapping(spec: str | Path) -> dict[str, str]:
                 if not line.strip() or line.lstrip().startswith("#"):
                     continue
                 if "=" not in line:
-                    raise GncsimInputError(f"expected key=value, found {line.strip()!r}", file=path, line=lineno)
+                    raise GncsimInputError("expected key=value on this line", file=path, line=lineno)
                 key, value = line.split("=", 1)
                 items.append((key.strip(), _unquote(value), lineno))
         where = path
@@ -349,7 +343,11 @@ def load_measured_log(
     if header is None:
         raise GncsimInputError("the flight log is empty (no header line)", file=path)
     columns_found = tuple(header)
-    found = ", ".join(repr(h) for h in header)
+    # the header is quoted in messages only when the file is a table of numbers (never another kind of file)
+    if rows and looks_numeric(rows[0][1]):
+        found = ", ".join(repr(h[:40]) for h in header[:60])
+    else:
+        found = "none usable (the first line is not a CSV header followed by rows of numbers)"
 
     for key in ("time", "altitude"):
         if not merged.get(key):
@@ -422,13 +420,15 @@ def load_measured_log(
                 try:
                     x = float(cell)
                 except ValueError:
-                    what = f"cannot read {cell!r} as a number" if cell else "the cell is empty"
-                    raise GncsimInputError(
-                        f"column {header[idx]!r}: {what}; columns found: {found}", file=path, line=lineno
-                    ) from None
+                    what = "not a number" if cell else "the cell is empty"
+                    raise GncsimInputError(f"column {header[idx]!r}: {what}", file=path, line=lineno) from None
                 if not math.isfinite(x):
-                    raise GncsimInputError(f"column {header[idx]!r}: {cell!r} is not finite", file=path, line=lineno)
+                    raise GncsimInputError(f"column {header[idx]!r}: not a finite number", file=path, line=lineno)
                 pair.append(x)
+            if ts and pair[0] <= ts[-1]:
+                raise GncsimInputError(
+                    f"column {header[it]!r}: the time does not increase ({ts[-1]:g} s, then {pair[0]:g} s)",
+                    file=path, line=lineno)
             ts.append(pair[0])
             vs.append(pair[1])
         if len(ts) < 2:

@@ -9,7 +9,7 @@ Every problem becomes one :class:`~gncsim.errors.GncsimInputError`.
 
 from __future__ import annotations
 
-import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -18,9 +18,12 @@ import yaml
 from pydantic import ValidationError
 
 from ..errors import GncsimInputError
-from .schema import RocketFile
+from ..textfile import read_user_text
+from .schema import UNION_TAGS, RocketFile
 
-__all__ = ["LoadedRocket", "load_rocket_file", "parse_rocket_text", "read_yaml_with_lines", "line_of", "format_path", "check_consistency", "body_length"]
+__all__ = ["LoadedRocket", "load_rocket_file", "parse_rocket_text", "read_yaml_with_lines", "read_yaml_file", "validate_rocket_data",
+           "pydantic_location", "pydantic_message", "MAX_YAML_BYTES", "MAX_YAML_NODES",
+           "MAX_YAML_DEPTH", "line_of", "format_path", "check_consistency", "body_length"]
 
 
 @dataclass(frozen=True)
@@ -56,14 +59,38 @@ class LoadedRocket:
         return GncsimInputError(message, file=self.path, line=line_of(self.lines, path), field=format_path(path))
 
 
+MAX_YAML_BYTES = 256 * 1024
+"""Largest rocket or Monte Carlo file read (256 KiB; a complete rocket file is a few KiB)."""
+MAX_YAML_NODES = 20_000
+"""Most values (scalars, lists and mappings) a file may hold after its aliases are expanded."""
+MAX_YAML_DEPTH = 32
+"""Deepest nesting of lists and mappings in a file."""
+
+_TAG = "tag:yaml.org,2002:"
+_SCALAR_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null", "timestamp")}
+_TAG_NAMES = {"int": "an integer", "float": "a number", "bool": "true or false", "null": "null",
+              "timestamp": "a date and time", "str": "text"}
+# YAML 1.2 numbers with an exponent but no dot (1e-3, 2E5), which YAML 1.1 reads as text
+_EXPONENT_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
+
+
+def _short(text: str, limit: int = 40) -> str:
+    """``repr`` of ``text`` on one line, cut to about ``limit`` characters."""
+    r = repr(text)
+    return r if len(r) <= limit else r[: limit - 4] + "...'"
+
+
 def format_path(path) -> str:
-    """``('fins', 0, 'span')`` → ``fins[0].span``."""
+    """``('fins', 0, 'span')`` → ``fins[0].span`` (odd keys are quoted, on one line)."""
     out = ""
     for p in path:
         if isinstance(p, int):
             out += f"[{p}]"
         else:
-            out += ("." if out else "") + str(p)
+            p = str(p)
+            if not p.isprintable() or len(p) > 64 or not p:
+                p = _short(p, 40)
+            out += ("." if out else "") + p
     return out
 
 
@@ -77,30 +104,123 @@ def line_of(lines: dict, path) -> int | None:
     return None
 
 
-def _construct(node, path, lines):
+class _LimitError(yaml.MarkedYAMLError):
+    """A file beyond the size limits of :class:`_GuardedLoader`."""
+
+
+class _GuardedLoader(yaml.SafeLoader):
+    """The safe YAML loader with limits on nesting and on the size after alias expansion.
+
+    The composer shares the node of an anchor between its aliases, so a small
+    file can stand for a huge document (an entity-expansion bomb). Counting
+    the expanded size of every node as it is composed refuses such a file in
+    time linear in the file, before anything is expanded. An alias to an
+    anchor that is still open (a recursive structure) is refused too.
+    """
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._depth = 0
+        self._count = 0
+        self._open: set[str] = set()
+        self._size: dict[int, int] = {}
+
+    def _add(self, n: int, mark) -> None:
+        self._count += n
+        if self._count > MAX_YAML_NODES:
+            raise _LimitError(problem=f"the file holds more than {MAX_YAML_NODES} values once its aliases are expanded "
+                                      f"(the limit; an alias bomb?)", problem_mark=mark)
+
+    def compose_node(self, parent, index):
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            if event.anchor in self._open:
+                raise _LimitError(problem=f"recursive alias *{event.anchor}: an anchor cannot contain itself",
+                                  problem_mark=event.start_mark)
+            node = super().compose_node(parent, index)
+            self._add(self._size.get(id(node), 1), event.start_mark)
+            return node
+        self._depth += 1
+        if self._depth > MAX_YAML_DEPTH:
+            raise _LimitError(problem=f"lists and mappings nested deeper than {MAX_YAML_DEPTH} levels (the limit)",
+                              problem_mark=event.start_mark)
+        anchor = getattr(event, "anchor", None)
+        if anchor is not None:
+            self._open.add(anchor)
+        before = self._count
+        self._add(1, event.start_mark)
+        node = super().compose_node(parent, index)
+        self._size[id(node)] = self._count - before
+        if anchor is not None:
+            self._open.discard(anchor)
+        self._depth -= 1
+        return node
+
+
+_GuardedLoader.add_implicit_resolver(_TAG + "float", _EXPONENT_FLOAT, list("-+0123456789"))
+
+
+def _tag_name(tag: str) -> str:
+    return "!!" + tag[len(_TAG):] if tag.startswith(_TAG) else tag
+
+
+def _construct(node, path, lines, constructor):
     """Turn a composed YAML node into Python data, recording the line of every path."""
+    line = node.start_mark.line + 1
     if isinstance(node, yaml.MappingNode):
+        if node.tag != _TAG + "map":
+            raise GncsimInputError(f"the tag {_tag_name(node.tag)} is not allowed (plain values, lists and mappings only)",
+                                   line=line, field=format_path(path) or None)
         out = {}
         for key_node, value_node in node.value:
+            kline = key_node.start_mark.line + 1
+            if key_node.tag == _TAG + "merge":
+                raise GncsimInputError("YAML merge keys (<<) are not supported: write the keys out",
+                                       line=kline, field=format_path(path) or None)
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise GncsimInputError("a key must be a plain name, not a list or a mapping",
+                                       line=kline, field=format_path(path) or None)
+            if key_node.tag not in _SCALAR_TAGS:
+                raise GncsimInputError(f"the tag {_tag_name(key_node.tag)} is not allowed on a key",
+                                       line=kline, field=format_path(path) or None)
             key = key_node.value
             if key in out:
-                raise GncsimInputError(f"duplicate key {key!r}", line=key_node.start_mark.line + 1,
-                                       field=format_path(path + (key,)))
-            lines[path + (key,)] = key_node.start_mark.line + 1
-            out[key] = _construct(value_node, path + (key,), lines)
+                raise GncsimInputError(f"duplicate key {_short(key)}", line=kline, field=format_path(path + (key,)))
+            lines[path + (key,)] = kline
+            out[key] = _construct(value_node, path + (key,), lines, constructor)
         return out
     if isinstance(node, yaml.SequenceNode):
+        if node.tag != _TAG + "seq":
+            raise GncsimInputError(f"the tag {_tag_name(node.tag)} is not allowed (plain values, lists and mappings only)",
+                                   line=line, field=format_path(path) or None)
         items = []
         for k, item in enumerate(node.value):
             lines[path + (k,)] = item.start_mark.line + 1
-            items.append(_construct(item, path + (k,), lines))
+            items.append(_construct(item, path + (k,), lines, constructor))
         return items
-    # scalars: let the safe constructor resolve the tag (int, float, bool, null, timestamp, str)
-    return yaml.constructor.SafeConstructor().construct_object(node, deep=True)
+    if node.tag not in _SCALAR_TAGS:
+        raise GncsimInputError(f"the tag {_tag_name(node.tag)} is not allowed (plain values, lists and mappings only)",
+                               line=line, field=format_path(path) or None)
+    try:
+        return constructor.construct_object(node, deep=True)
+    except (yaml.YAMLError, ValueError, TypeError, OverflowError, AttributeError) as exc:
+        kind = node.tag[len(_TAG):]
+        detail = ""
+        if kind == "timestamp" and isinstance(exc, ValueError):
+            detail = f" ({str(exc).splitlines()[0][:60]})" if str(exc) else ""
+        raise GncsimInputError(f"cannot read {_short(node.value)} as {_TAG_NAMES.get(kind, kind)}{detail}",
+                               line=line, field=format_path(path) or None) from None
 
 
 def read_yaml_with_lines(text: str, path: Path | str = "<yaml>") -> tuple[object, dict]:
-    """YAML (safe tags only) as Python data, and the line of every key and item.
+    """YAML (plain values only) as Python data, and the line of every key and item.
+
+    Only the standard tags of plain values are accepted (text, integers,
+    numbers, booleans, null, timestamps, lists and mappings): any other tag,
+    a merge key, a complex key, a recursive alias, nesting deeper than
+    :data:`MAX_YAML_DEPTH` or more than :data:`MAX_YAML_NODES` values after
+    alias expansion is refused. A number with an exponent and no dot
+    (``1e-3``) is a number, as in YAML 1.2.
 
     Returns
     -------
@@ -112,40 +232,77 @@ def read_yaml_with_lines(text: str, path: Path | str = "<yaml>") -> tuple[object
     Raises
     ------
     GncsimInputError
-        On a syntax error (with its line), an empty file or a duplicate key.
+        On any of the above, a syntax error (with its line), an empty file or a duplicate key.
     """
     path = Path(path)
     lines: dict = {}
+    loader = None
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        loader = _GuardedLoader(text)
+        root = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        raise GncsimInputError(f"YAML syntax error: {exc.problem or exc.context}", file=path,
-                               line=mark.line + 1 if mark else None) from None
+        kind = "" if isinstance(exc, _LimitError) else "YAML syntax error: "
+        problem = " ".join(str(exc.problem or exc.context or "not valid YAML").split())
+        raise GncsimInputError(f"{kind}{problem}", file=path, line=mark.line + 1 if mark else None) from None
+    except yaml.reader.ReaderError as exc:
+        line = text.count("\n", 0, exc.position) + 1 if isinstance(exc.position, int) else None
+        code = exc.character if isinstance(exc.character, int) else None
+        raise GncsimInputError(f"the file holds a control character (#x{code:04x}) that YAML does not allow"
+                               if code is not None else "the file holds characters that YAML does not allow",
+                               file=path, line=line) from None
     except yaml.YAMLError as exc:
-        raise GncsimInputError(f"YAML error: {exc}", file=path) from None
+        raise GncsimInputError("YAML error: " + " ".join(str(exc).split())[:200], file=path) from None
+    finally:
+        if loader is not None:
+            loader.dispose()
     if root is None:
         raise GncsimInputError("the file is empty", file=path)
     try:
-        data = _construct(root, (), lines)
+        data = _construct(root, (), lines, yaml.constructor.SafeConstructor())
     except GncsimInputError as exc:
         raise GncsimInputError(exc.message, file=path, line=exc.line, field=exc.field) from None
     return data, lines
+
+
+def read_yaml_file(path: Path | str, what: str = "rocket file") -> tuple[object, dict]:
+    """Read a YAML file of at most :data:`MAX_YAML_BYTES` with :func:`read_yaml_with_lines`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    what : str, optional
+        What the file is, for the messages (``"Monte Carlo file"``).
+
+    Raises
+    ------
+    GncsimInputError
+        If the file is missing, not a regular file, too large, binary, not
+        UTF-8, or refused by :func:`read_yaml_with_lines`.
+    """
+    text = read_user_text(path, what, max_bytes=MAX_YAML_BYTES)
+    return read_yaml_with_lines(text, path)
 
 
 def parse_rocket_text(text: str, path: Path | str = "<rocket>") -> LoadedRocket:
     """Parse and validate rocket-file text (no file-system checks)."""
     path = Path(path)
     data, lines = read_yaml_with_lines(text, path)
+    return validate_rocket_data(data, lines, path)
+
+
+def validate_rocket_data(data: object, lines: dict, path: Path | str = "<rocket>") -> LoadedRocket:
+    """Validate rocket-file data read by :func:`read_yaml_with_lines` against :class:`RocketFile`."""
+    path = Path(path)
     if not isinstance(data, dict):
         raise GncsimInputError("a rocket file must be a mapping of keys (name, body, fins, ...)", file=path, line=1)
     try:
         config = RocketFile.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and (p.startswith("function-") or p in (
-            "literal['apogee']", "AltitudeTrigger", "AfterTrigger", "list[float]", "list[list[float]]"))))
-        msg = _message(err)
+        loc = pydantic_location(err["loc"])
+        msg = pydantic_message(err)
         more = len(exc.errors()) - 1
         if more > 0:
             msg += f" (and {more} more problem{'s' if more > 1 else ''})"
@@ -153,15 +310,34 @@ def parse_rocket_text(text: str, path: Path | str = "<rocket>") -> LoadedRocket:
     return LoadedRocket(config, path, lines)
 
 
-def _message(err: dict) -> str:
+def pydantic_location(loc) -> tuple:
+    """The field path of a pydantic error location, without the names of union members and validators."""
+    return tuple(p for p in loc if not (isinstance(p, str) and (p.startswith("function-") or p in UNION_TAGS or p in (
+        "list[float]", "list[list[float]]"))))
+
+
+def pydantic_message(err: dict) -> str:
+    """A one-line message for one pydantic error, with the value that was given."""
     kind = err["type"]
     if kind == "extra_forbidden":
         return "unknown key (check the spelling; `gncsim schema` lists every key)"
     if kind == "missing":
         return "required key is missing"
-    msg = err["msg"]
-    if "input" in err and kind not in ("missing",) and not isinstance(err["input"], (dict, list)):
-        msg += f", got {err['input']!r}"
+    msg = err["msg"].removeprefix("Value error, ")
+    value = err.get("input")
+    if kind in ("float_type", "int_type", "bool_type", "string_type", "finite_number", "datetime_type") or (
+            "input" in err and not isinstance(value, (dict, list))):
+        if isinstance(value, str):
+            shown = _short(value)
+        elif isinstance(value, (dict, list)):
+            shown = "a mapping" if isinstance(value, dict) else "a list"
+        else:
+            shown = _short(str(value)).strip("'") if not isinstance(value, bool) else str(value).lower()
+        msg += f", got {shown}"
+        if kind in ("float_type", "int_type") and isinstance(value, str):
+            msg += " (text: write numbers without quotes)"
+        elif kind in ("float_type", "int_type") and isinstance(value, bool):
+            msg += " (a boolean is not a number)"
     return msg
 
 
@@ -189,13 +365,10 @@ def check_consistency(loaded: LoadedRocket, check_files: bool = True) -> None:
         if state.cg is not None and not (0.0 <= state.cg <= length):
             raise err(f"CG station {state.cg:g} m is outside the body (0 to {length:g} m from the nose tip)",
                       "mass", which, "cg")
-        try:
-            import numpy as np
+        import numpy as np
 
-            tensor = inertia_tensor(state.inertia)
-            eig = np.linalg.eigvalsh(tensor)
-        except Exception:  # pragma: no cover - shape checked by the schema
-            raise err("inertia must be three numbers or a 3×3 tensor", "mass", which, "inertia") from None
+        tensor = inertia_tensor(state.inertia)  # shape, finiteness and symmetry checked by the schema
+        eig = np.linalg.eigvalsh(tensor)
         if not (eig > 0).all():
             raise err("inertia tensor must be positive definite (all principal moments > 0)", "mass", which, "inertia")
         ixx, iyy, izz = tensor[0, 0], tensor[1, 1], tensor[2, 2]
@@ -266,8 +439,6 @@ def check_consistency(loaded: LoadedRocket, check_files: bool = True) -> None:
         raise err("the ISA takes no file (set model: era5 or sounding)", "environment", "atmosphere", "file")
     if c.simulation.dt_descent < c.simulation.dt:
         raise err("dt_descent should not be smaller than dt", "simulation", "dt_descent")
-    if not math.isfinite(c.environment.site.elevation):
-        raise err("elevation must be finite", "environment", "site", "elevation")
 
 
 def inertia_tensor(inertia) -> "np.ndarray":
@@ -291,12 +462,7 @@ def load_rocket_file(path: str | Path, check_files: bool = True) -> LoadedRocket
         For any problem, with the file, line and field path.
     """
     path = Path(path)
-    if not path.is_file():
-        raise GncsimInputError("rocket file not found", file=path)
-    try:
-        text = path.read_text()
-    except UnicodeDecodeError:
-        raise GncsimInputError("rocket file is not UTF-8 text", file=path) from None
-    loaded = parse_rocket_text(text, path)
+    data, lines = read_yaml_file(path, "rocket file")
+    loaded = validate_rocket_data(data, lines, path)
     check_consistency(loaded, check_files=check_files)
     return loaded

@@ -12,7 +12,9 @@ from __future__ import annotations
 import datetime as _dt
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+import math
+
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, field_validator, model_validator
 
 from ..dispersion.config import DispersionsConfig
 
@@ -20,15 +22,24 @@ __all__ = [
     "RocketFile", "BodyConfig", "NoseConfig", "TailConfig", "FinSetConfig", "MassState", "MassConfig",
     "MotorConfig", "ParachuteConfig", "AltitudeTrigger", "AfterTrigger", "SiteConfig", "RailConfig",
     "WindConfig", "TurbulenceConfig", "AtmosphereConfig", "EnvironmentConfig", "DragCurveConfig",
-    "AeroConfig", "DatcomGridConfig", "SimulationConfig",
+    "AeroConfig", "DatcomGridConfig", "SimulationConfig", "UNION_TAGS", "MAX_FLIGHT_STEPS",
 ]
 
-Positive = Annotated[float, Field(gt=0)]
-NonNegative = Annotated[float, Field(ge=0)]
+# Every number is finite (the models refuse nan and inf) and inside a physical range that
+# `gncsim schema` shows as minimum/maximum; integers are accepted where a number is expected,
+# but not booleans or quoted text.
+Length = Annotated[float, Field(gt=0, le=100)]
+"""A length along the rocket, m."""
+Station = Annotated[float, Field(ge=0, le=100)]
+"""A station, m from the nose tip."""
+Angle = Annotated[float, Field(ge=-360, le=360)]
+"""An angle, degrees."""
+MAX_FLIGHT_STEPS = 1_000_000
+"""Most RK4 steps a flight may take: ``max_time / dt`` must not exceed it."""
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, strict=True, allow_inf_nan=False)
 
 
 # ======================================================================== body
@@ -37,26 +48,26 @@ class NoseConfig(_Strict):
 
     shape: Literal["conical", "ogive", "tangent_ogive", "von_karman", "haack", "parabolic", "power", "elliptical"] = Field(
         description="Nose profile. 'ogive' is the tangent ogive.")
-    length: Positive = Field(description="Nose length from tip to shoulder, m.")
-    shape_parameter: NonNegative = Field(
+    length: Annotated[float, Field(gt=0, le=50)] = Field(description="Nose length from tip to shoulder, m.")
+    shape_parameter: Annotated[float, Field(ge=0, le=1)] = Field(
         0.0, description="Haack C, power-series exponent n or parabolic K; ignored by the other shapes.")
 
 
 class TailConfig(_Strict):
     """Conical boat tail (or flare) at the aft end of the body tube."""
 
-    length: Positive = Field(description="Axial length, m.")
-    aft_diameter: Positive = Field(description="Diameter at the aft end, m.")
+    length: Annotated[float, Field(gt=0, le=50)] = Field(description="Axial length, m.")
+    aft_diameter: Annotated[float, Field(gt=0, le=10)] = Field(description="Diameter at the aft end, m.")
 
 
 class BodyConfig(_Strict):
     """Axisymmetric body: nose, tube and optional boat tail."""
 
-    diameter: Positive = Field(description="Body tube outer diameter (the reference diameter), m.")
+    diameter: Annotated[float, Field(gt=0, le=5)] = Field(description="Body tube outer diameter (the reference diameter), m.")
     nose: NoseConfig
-    tube_length: Positive = Field(description="Length of the cylindrical tube behind the nose, m.")
+    tube_length: Length = Field(description="Length of the cylindrical tube behind the nose, m.")
     tail: TailConfig | None = Field(None, description="Optional boat tail behind the tube.")
-    surface_roughness: NonNegative = Field(60e-6, description="Equivalent sand roughness of the skin, m.")
+    surface_roughness: Annotated[float, Field(ge=0, le=0.01)] = Field(60e-6, description="Equivalent sand roughness of the skin, m.")
 
 
 class FinSetConfig(_Strict):
@@ -64,18 +75,18 @@ class FinSetConfig(_Strict):
 
     name: str = "fins"
     count: Annotated[int, Field(ge=1, le=8)] = Field(description="Number of fins.")
-    root_chord: Positive = Field(description="Exposed root chord, m.")
-    tip_chord: NonNegative = Field(description="Tip chord, m.")
-    span: Positive = Field(description="Exposed span (root to tip), m.")
-    sweep_length: NonNegative | None = Field(
+    root_chord: Annotated[float, Field(gt=0, le=10)] = Field(description="Exposed root chord, m.")
+    tip_chord: Annotated[float, Field(ge=0, le=10)] = Field(description="Tip chord, m.")
+    span: Annotated[float, Field(gt=0, le=10)] = Field(description="Exposed span (root to tip), m.")
+    sweep_length: Annotated[float, Field(ge=0, le=10)] | None = Field(
         None, description="Axial distance from root to tip leading edge, m. Default: root minus tip chord.")
     sweep_deg: Annotated[float, Field(ge=0, lt=89)] | None = Field(
         None, description="Leading-edge sweep angle; give this or sweep_length, not both.")
-    thickness: Positive = Field(0.003, description="Fin thickness, m.")
+    thickness: Annotated[float, Field(gt=0, le=1)] = Field(0.003, description="Fin thickness, m.")
     profile: Literal["square", "rounded", "airfoil"] = Field(
         "rounded", description="Fin cross-section, for the pressure drag of the leading and trailing edges.")
-    station: NonNegative = Field(description="Station of the root leading edge, m from the nose tip.")
-    theta_deg: float = Field(0.0, description="Angular position θ of the first fin about body x, from body +y toward +z.")
+    station: Station = Field(description="Station of the root leading edge, m from the nose tip.")
+    theta_deg: Angle = Field(0.0, description="Angular position θ of the first fin about body x, from body +y toward +z.")
     cant_deg: Annotated[float, Field(ge=-15, le=15)] = Field(
         0.0, description="Cant angle: a fixed deflection δ of every fin; positive spins the rocket about +x.")
 
@@ -84,20 +95,42 @@ class FinSetConfig(_Strict):
 class MassState(_Strict):
     """Mass properties at one instant (wet: at ignition; dry: at burnout)."""
 
-    mass: Positive = Field(description="Mass, kg.")
-    cg: float | None = Field(None, description="CG station, m from the nose tip. Wet CG may be omitted when "
+    mass: Annotated[float, Field(gt=0, le=100_000)] = Field(description="Mass, kg.")
+    cg: Station | None = Field(None, description="CG station, m from the nose tip. Wet CG may be omitted when "
                                                "motor.propellant_station is given.")
-    inertia: list[float] | list[list[float]] = Field(
-        description="Inertia about the CG in body axes, kg·m²: principal [Ixx (roll), Iyy, Izz] or the full 3×3 tensor.")
+    inertia: list[Annotated[float, Field(ge=-1e6, le=1e6)]] | list[list[Annotated[float, Field(ge=-1e6, le=1e6)]]] = Field(
+        description="Inertia about the CG in body axes, kg·m²: principal [Ixx (roll), Iyy, Izz] or the full "
+                    "symmetric 3×3 tensor; each value finite, within ±1e6.")
 
-    @field_validator("inertia")
+    @field_validator("inertia", mode="before")
     @classmethod
     def _shape(cls, v):
-        if v and isinstance(v[0], list):
+        def number(x, where):
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise ValueError(f"inertia{where} must be a number, got {type(x).__name__}")
+            if not math.isfinite(x):
+                raise ValueError(f"inertia{where} must be a finite number, got {x}")
+            if abs(x) > 1e6:
+                raise ValueError(f"inertia{where} is {x:g} kg·m²; the limit is ±1e6")
+
+        if not isinstance(v, list):
+            raise ValueError("inertia must be a list: [Ixx, Iyy, Izz] or a 3×3 tensor")
+        if v and all(isinstance(r, list) for r in v):
             if len(v) != 3 or any(len(r) != 3 for r in v):
-                raise ValueError("a full inertia tensor must be 3×3")
-        elif len(v) != 3:
-            raise ValueError("principal inertia must be [Ixx, Iyy, Izz]")
+                raise ValueError(f"a full inertia tensor must be 3×3, got {len(v)} rows of "
+                                 f"{'/'.join(str(len(r)) for r in v)} values")
+            for i, row in enumerate(v):
+                for j, x in enumerate(row):
+                    number(x, f"[{i}][{j}]")
+            for i, j in ((0, 1), (0, 2), (1, 2)):
+                if abs(v[i][j] - v[j][i]) > 1e-9 * max(1.0, abs(v[i][j]), abs(v[j][i])):
+                    raise ValueError(f"the inertia tensor must be symmetric: [{i}][{j}] is {v[i][j]:g} "
+                                     f"but [{j}][{i}] is {v[j][i]:g}")
+        else:
+            if len(v) != 3 or any(isinstance(x, list) for x in v):
+                raise ValueError(f"principal inertia must be three numbers [Ixx, Iyy, Izz], got {len(v)} values")
+            for i, x in enumerate(v):
+                number(x, f"[{i}]")
         return v
 
 
@@ -113,40 +146,63 @@ class MotorConfig(_Strict):
     """Solid motor."""
 
     file: str = Field(description="Thrust curve: RASP .eng or a time,thrust CSV (path relative to this file).")
-    total_impulse: Positive | None = Field(None, description="If given, the curve is scaled in magnitude to this impulse, N·s.")
-    burn_time: Positive | None = Field(None, description="If given, the curve is stretched in time to this burn time, s "
+    total_impulse: Annotated[float, Field(gt=0, le=1e8)] | None = Field(None, description="If given, the curve is scaled in magnitude to this impulse, N·s.")
+    burn_time: Annotated[float, Field(gt=0, le=600)] | None = Field(None, description="If given, the curve is stretched in time to this burn time, s "
                                                          "(specific impulse kept, paper section VII).")
-    clip_time: Positive | None = Field(None, description="If given, the curve is cut at this time, s.")
-    ignition_time: NonNegative = Field(0.0, description="Time of ignition after the simulation starts, s.")
-    propellant_mass: Positive | None = Field(None, description="Propellant mass, kg; must equal wet minus dry mass.")
-    propellant_station: NonNegative | None = Field(None, description="Propellant CG station, m from the nose tip.")
-    nozzle_station: NonNegative | None = Field(None, description="Nozzle exit station, m. Default: the aft end of the body.")
+    clip_time: Annotated[float, Field(gt=0, le=600)] | None = Field(None, description="If given, the curve is cut at this time, s.")
+    ignition_time: Annotated[float, Field(ge=0, le=600)] = Field(0.0, description="Time of ignition after the simulation starts, s.")
+    propellant_mass: Annotated[float, Field(gt=0, le=100_000)] | None = Field(None, description="Propellant mass, kg; must equal wet minus dry mass.")
+    propellant_station: Station | None = Field(None, description="Propellant CG station, m from the nose tip.")
+    nozzle_station: Station | None = Field(None, description="Nozzle exit station, m. Default: the aft end of the body.")
 
 
 # ======================================================================== parachutes
 class AltitudeTrigger(_Strict):
     """Deploy on descent when the height above the launch site falls below ``altitude``."""
 
-    altitude: Positive = Field(description="Height above ground level, m.")
+    altitude: Annotated[float, Field(gt=0, le=100_000)] = Field(description="Height above ground level, m (above 0: "
+                                                                                "the ground is at 0).")
 
 
 class AfterTrigger(_Strict):
     """Deploy a fixed time after the previous event (apogee for the first parachute)."""
 
-    after: NonNegative = Field(description="Seconds after the previous parachute opened (or after apogee).")
+    after: Annotated[float, Field(ge=0, le=3600)] = Field(description="Seconds after the previous parachute opened (or after apogee).")
+
+
+UNION_TAGS = ("apogee-trigger", "altitude-trigger", "after-trigger")
+"""Names of the members of the trigger union (not field names; left out of error paths)."""
+
+
+def _trigger_kind(v) -> str | None:
+    """Which kind of trigger ``v`` is, from its form: a text or the one key of its mapping."""
+    if isinstance(v, str):
+        return "apogee-trigger"
+    if isinstance(v, dict):
+        if "altitude" in v:
+            return "altitude-trigger"
+        if "after" in v:
+            return "after-trigger"
+    if isinstance(v, (AltitudeTrigger, AfterTrigger)):
+        return "altitude-trigger" if isinstance(v, AltitudeTrigger) else "after-trigger"
+    return None
 
 
 class ParachuteConfig(_Strict):
     """One parachute of the ordered deployment sequence."""
 
     name: str
-    cd_area: Positive | None = Field(None, description="Drag area Cd·A, m². Give this, or cd and diameter.")
-    cd: Positive | None = Field(None, description="Drag coefficient on the canopy area π d²/4.")
-    diameter: Positive | None = Field(None, description="Canopy diameter, m.")
-    mass: NonNegative = Field(0.0, description="Canopy mass, kg (part of the dry mass; checked against it).")
-    trigger: Union[Literal["apogee"], AltitudeTrigger, AfterTrigger] = Field(
+    cd_area: Annotated[float, Field(gt=0, le=2000)] | None = Field(None, description="Drag area Cd·A, m². Give this, or cd and diameter.")
+    cd: Annotated[float, Field(gt=0, le=5)] | None = Field(None, description="Drag coefficient on the canopy area π d²/4.")
+    diameter: Annotated[float, Field(gt=0, le=100)] | None = Field(None, description="Canopy diameter, m.")
+    mass: Annotated[float, Field(ge=0, le=10_000)] = Field(0.0, description="Canopy mass, kg (part of the dry mass; checked against it).")
+    trigger: Annotated[Union[Annotated[Literal["apogee"], Tag("apogee-trigger")],
+                             Annotated[AltitudeTrigger, Tag("altitude-trigger")],
+                             Annotated[AfterTrigger, Tag("after-trigger")]],
+                       Discriminator(_trigger_kind, custom_error_type="trigger",
+                                     custom_error_message="trigger must be 'apogee', {altitude: m} or {after: s}")] = Field(
         description="'apogee', {altitude: m AGL on descent} or {after: s after the previous event}.")
-    delay: NonNegative = Field(0.0, description="Time from trigger to a fully open canopy, s.")
+    delay: Annotated[float, Field(ge=0, le=60)] = Field(0.0, description="Time from trigger to a fully open canopy, s.")
 
 
 # ======================================================================== environment
@@ -155,17 +211,24 @@ class SiteConfig(_Strict):
 
     latitude: Annotated[float, Field(ge=-90, le=90)] = 0.0
     longitude: Annotated[float, Field(ge=-180, le=360)] = 0.0
-    elevation: float = Field(0.0, description="Height of the launch point above sea level, m.")
+    elevation: Annotated[float, Field(ge=-500, le=9000)] = Field(0.0, description="Height of the launch point above sea level, m.")
     date: _dt.datetime | None = Field(None, description="Launch date and time (UTC), ISO 8601.")
+
+    @field_validator("date", mode="before")
+    @classmethod
+    def _date_and_time(cls, v):
+        if isinstance(v, _dt.date) and not isinstance(v, _dt.datetime):
+            raise ValueError(f"give the date and the UTC time, e.g. {v.isoformat()}T12:00:00Z")
+        return v
 
 
 class RailConfig(_Strict):
     """Launch rail."""
 
-    length: Positive = Field(description="Rail length, m.")
+    length: Annotated[float, Field(gt=0, le=100)] = Field(description="Rail length, m.")
     elevation_deg: Annotated[float, Field(gt=0, le=90)] = Field(90.0, description="Rail angle above the horizon.")
     azimuth_deg: Annotated[float, Field(ge=0, lt=360)] = Field(0.0, description="Rail heading, clockwise from North.")
-    button_station: NonNegative | None = Field(
+    button_station: Station | None = Field(
         None, description="Station of the upper rail button, m. If given, the travel before rail exit is "
                           "length − (nozzle_station − button_station), as the rocket leaves the rail when the upper "
                           "button does; otherwise the rocket travels the whole length.")
@@ -174,22 +237,22 @@ class RailConfig(_Strict):
 class TurbulenceConfig(_Strict):
     """AR(1) vertically correlated turbulence, eqs. (11)–(13)."""
 
-    intensity: NonNegative = Field(0.1, description="Turbulence intensity I0 of eq. (12).")
+    intensity: Annotated[float, Field(ge=0, le=1)] = Field(0.1, description="Turbulence intensity I0 of eq. (12).")
     correlation: Annotated[float, Field(ge=0, lt=1)] = Field(0.9, description="Correlation ρ between samples step apart, eq. (11).")
     vertical_scale: Annotated[float, Field(ge=0, le=1)] = Field(0.5, description="Attenuation k_w of the vertical component, eq. (13).")
-    step: Positive = Field(10.0, description="Altitude step between AR(1) samples, m.")
-    seed: int | None = Field(None, description="Random seed (default: a fixed seed, so flights repeat).")
+    step: Annotated[float, Field(ge=1, le=1000)] = Field(10.0, description="Altitude step between AR(1) samples, m.")
+    seed: Annotated[int, Field(ge=0, le=2**32 - 1)] | None = Field(None, description="Random seed (default: a fixed seed, so flights repeat).")
 
 
 class WindConfig(_Strict):
     """Power-law wind with logarithmic veer, eqs. (8)–(10)."""
 
-    speed: NonNegative = Field(0.0, description="Reference wind speed U0 at the reference height, m/s.")
-    reference_height: Positive = Field(10.0, description="Reference height z_ref above ground, m.")
-    shear_exponent: NonNegative = Field(0.14, description="Power-law exponent α (0.14: open terrain, neutral).")
-    direction_deg: float = Field(0.0, description="Base direction θ0 of the wind vector as in eq. (10): the direction "
+    speed: Annotated[float, Field(ge=0, le=100)] = Field(0.0, description="Reference wind speed U0 at the reference height, m/s.")
+    reference_height: Annotated[float, Field(gt=0, le=1000)] = Field(10.0, description="Reference height z_ref above ground, m.")
+    shear_exponent: Annotated[float, Field(ge=0, le=1)] = Field(0.14, description="Power-law exponent α (0.14: open terrain, neutral).")
+    direction_deg: Angle = Field(0.0, description="Base direction θ0 of the wind vector as in eq. (10): the direction "
                                                   "the wind blows toward, counter-clockwise from East.")
-    veer_deg: float = Field(0.0, description="Veer coefficient k of eq. (9), degrees per unit of ln(z/z_ref + 1).")
+    veer_deg: Annotated[float, Field(ge=-90, le=90)] = Field(0.0, description="Veer coefficient k of eq. (9), degrees per unit of ln(z/z_ref + 1).")
     veer_limit_deg: Annotated[float, Field(ge=0, le=45)] = Field(45.0, description="Limit on the total veer.")
     turbulence: TurbulenceConfig | None = None
 
@@ -212,7 +275,7 @@ class EnvironmentConfig(_Strict):
     rail: RailConfig
     atmosphere: AtmosphereConfig = AtmosphereConfig()
     wind: WindConfig = WindConfig()
-    gravity: Positive = Field(9.81, description="Gravitational acceleration, m/s² (constant, section IV.A).")
+    gravity: Annotated[float, Field(gt=0, le=30)] = Field(9.81, description="Gravitational acceleration, m/s² (constant, section IV.A).")
 
 
 # ======================================================================== aerodynamics
@@ -221,18 +284,18 @@ class DragCurveConfig(_Strict):
 
     power_off: str | None = Field(None, description="CSV mach,cd used after burnout.")
     power_on: str | None = Field(None, description="CSV mach,cd used while the motor burns (default: power_off).")
-    constant_cd: Positive | None = Field(None, description="A constant Cd instead of files.")
+    constant_cd: Annotated[float, Field(gt=0, le=10)] | None = Field(None, description="A constant Cd instead of files.")
 
 
 class DatcomGridConfig(_Strict):
     """Flight conditions of the DATCOM run (at most 20 values each; larger grids are split into cases)."""
 
-    mach: list[Positive] = Field(default_factory=lambda: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 1.05,
+    mach: list[Annotated[float, Field(gt=0, le=10)]] = Field(default_factory=lambda: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 1.05,
                                                           1.1, 1.2, 1.5, 2.0, 2.5, 3.0],
                                  description="Mach numbers, ascending.")
-    altitude: list[float] = Field(default_factory=lambda: [0.0, 1000.0, 3000.0],
+    altitude: list[Annotated[float, Field(ge=-1000, le=100_000)]] = Field(default_factory=lambda: [0.0, 1000.0, 3000.0],
                                   description="Altitudes above sea level (standard atmosphere), m.")
-    alpha_deg: list[float] = Field(default_factory=lambda: [0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 15.0, 20.0],
+    alpha_deg: list[Annotated[float, Field(ge=-90, le=90)]] = Field(default_factory=lambda: [0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 15.0, 20.0],
                                    description="Angles of attack, degrees, ascending from 0.")
     stmach: Annotated[float, Field(ge=0.6, le=0.99)] = Field(0.95, description="Upper Mach of DATCOM's subsonic methods.")
     tsmach: Annotated[float, Field(ge=1.01, le=1.4)] = Field(1.05, description="Lower Mach of DATCOM's supersonic methods.")
@@ -249,18 +312,28 @@ class AeroConfig(_Strict):
     executable: str | None = Field(None, description="DATCOM: the program to run (default: $GNCSIM_DATCOM, then PATH).")
     grid: DatcomGridConfig = DatcomGridConfig()
     drag_curve: DragCurveConfig | None = None
-    mach_max: Positive = Field(3.0, description="Highest Mach number of the estimator's tables.")
+    mach_max: Annotated[float, Field(ge=0.5, le=3)] = Field(3.0, description="Highest Mach number of the estimator's tables.")
 
 
 # ======================================================================== simulation
 class SimulationConfig(_Strict):
     """Integration and output settings."""
 
-    dt: Annotated[float, Field(gt=0, le=0.1)] = Field(0.01, description="RK4 step on the rail and in powered and coasting flight, s.")
-    dt_descent: Annotated[float, Field(gt=0, le=1.0)] = Field(0.05, description="RK4 step under parachute, s.")
-    max_time: Positive = Field(1200.0, description="Stop the flight (as failed) if it has not ended by then, s.")
+    dt: Annotated[float, Field(ge=1e-4, le=0.1)] = Field(
+        0.01, description=f"RK4 step on the rail and in powered and coasting flight, s; max_time / dt must not exceed "
+                          f"{MAX_FLIGHT_STEPS} steps.")
+    dt_descent: Annotated[float, Field(ge=1e-4, le=1.0)] = Field(0.05, description="RK4 step under parachute, s.")
+    max_time: Annotated[float, Field(gt=0, le=7200)] = Field(1200.0, description="Stop the flight (as failed) if it has not ended by then, s.")
     stop: Literal["landing", "apogee"] = Field("landing", description="End the flight at landing or at apogee.")
-    log_interval: NonNegative = Field(0.0, description="Minimum time between log rows, s (0: every step; events always).")
+    log_interval: Annotated[float, Field(ge=0, le=60)] = Field(0.0, description="Minimum time between log rows, s (0: every step; events always).")
+
+    @model_validator(mode="after")
+    def _bounded_steps(self):
+        steps = self.max_time / self.dt
+        if steps > MAX_FLIGHT_STEPS:
+            raise ValueError(f"max_time / dt is {steps:.3g} steps; the limit is {MAX_FLIGHT_STEPS}: "
+                             f"increase dt or reduce max_time")
+        return self
 
 
 # ======================================================================== the file

@@ -30,7 +30,7 @@ __all__ = ["DistributionConfig", "DispersionsConfig", "MonteCarloFile"]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
 class DistributionConfig(_Strict):
@@ -38,7 +38,7 @@ class DistributionConfig(_Strict):
 
     uniform: Annotated[list[float], Field(min_length=2, max_length=2)] | None = Field(
         None, description="Lower and upper bound, in the parameter's unit.")
-    gaussian: float | None = Field(None, description="3σ deviation of a normal distribution, in the parameter's unit.")
+    gaussian: Annotated[float, Field(ge=0)] | None = Field(None, description="3σ deviation of a normal distribution, in the parameter's unit.")
     mean: float | None = Field(None, description="Mean of the gaussian (default: the rocket's value).")
 
     @model_validator(mode="after")

@@ -17,7 +17,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from ..build import build_model
-from ..config.loader import LoadedRocket, format_path, line_of, load_rocket_file, read_yaml_with_lines
+from ..config.loader import LoadedRocket, format_path, line_of, load_rocket_file, read_yaml_file
 from ..errors import GncsimInputError
 from ..flight.model import FlightModel
 from .config import DispersionsConfig, DistributionConfig, MonteCarloFile
@@ -183,10 +183,7 @@ def _validate(model_cls, data, path: Path, lines: dict, prefix: tuple):
 
 def _load_rocket_and_section(path: Path) -> tuple[LoadedRocket, dict | None, dict]:
     """The rocket file without its ``dispersions`` section, and that section's raw data and line numbers."""
-    text = path.read_text() if path.is_file() else None
-    if text is None:
-        raise GncsimInputError("rocket file not found", file=path)
-    data, lines = read_yaml_with_lines(text, path)
+    data, lines = read_yaml_file(path, "rocket file")
     section = data.get("dispersions") if isinstance(data, dict) else None
     loaded = load_rocket_file(path)
     return loaded, section, lines
@@ -203,7 +200,7 @@ def load_study(path: str | Path) -> Study:
     path = Path(path)
     if not path.is_file():
         raise GncsimInputError("file not found", file=path)
-    data, lines = read_yaml_with_lines(path.read_text(), path)
+    data, lines = read_yaml_file(path, "Monte Carlo file")
     if isinstance(data, dict) and "rocket" in data and "body" not in data:
         mc = _validate(MonteCarloFile, data, path, lines, ())
         rocket_path = Path(mc.rocket)

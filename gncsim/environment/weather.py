@@ -11,7 +11,11 @@ Two sources feed an :class:`~gncsim.environment.atmosphere.AtmosphereProfile`:
 
 Both refuse a file that cannot give a profile with a
 :class:`~gncsim.errors.GncsimInputError` that names the file. Reading NetCDF
-needs the optional ``weather`` extra (xarray with netCDF4 or h5netcdf).
+needs the optional ``weather`` extra (xarray with netCDF4, which reads both
+the classic and the NetCDF-4/HDF5 formats). A file is recognised by its
+first bytes before any library opens it, so a file that is not NetCDF is
+refused as such. Every value of a profile must be finite and physical
+(:data:`PROFILE_LIMITS`), and the pressure must not increase with altitude.
 """
 
 from __future__ import annotations
@@ -26,9 +30,41 @@ import numpy as np
 
 from gncsim.environment.atmosphere import G0, AtmosphereProfile, geometric_altitude
 from gncsim.errors import GncsimInputError
-from gncsim.textfile import read_user_text
+from gncsim.textfile import check_user_file, looks_numeric, read_user_text
 
-__all__ = ["ERA5_TIME_TOLERANCE", "load_era5", "load_sounding_csv", "wind_components"]
+__all__ = ["ERA5_TIME_TOLERANCE", "MAX_WEATHER_BYTES", "PROFILE_LIMITS", "load_era5", "load_sounding_csv",
+           "wind_components"]
+
+MAX_WEATHER_BYTES = 4 << 30
+"""Largest ERA5 file opened (4 GiB; a day of a 1°×1° region on 37 levels is about 10 MiB)."""
+
+PROFILE_LIMITS = {
+    "altitude": (-1000.0, 100_000.0, "m"),
+    "pressure": (1e-3, 120_000.0, "Pa"),
+    "temperature": (100.0, 400.0, "K"),
+    "wind_east": (-200.0, 200.0, "m/s"),
+    "wind_north": (-200.0, 200.0, "m/s"),
+}
+"""Physical range (lowest, highest, unit) of every quantity of a weather profile."""
+
+
+def _check_profile(values: dict, path: Path, lines=None, names: dict | None = None) -> None:
+    """Refuse values outside :data:`PROFILE_LIMITS` and a pressure that rises with altitude."""
+    for q, (lo, hi, unit) in PROFILE_LIMITS.items():
+        arr = np.asarray(values[q], dtype=float)
+        bad = np.nonzero(~np.isfinite(arr) | (arr < lo) | (arr > hi))[0]
+        if bad.size:
+            k = int(bad[0])
+            col = f"column {names[q]!r}: " if names and q in names else ""
+            raise GncsimInputError(f"{col}{q} {arr[k]:g} {unit} is outside {lo:g} to {hi:g} {unit} (check its unit)",
+                                   file=path, line=int(lines[k]) if lines is not None else None)
+    alt = np.asarray(values["altitude"], dtype=float)
+    order = np.argsort(alt, kind="stable")
+    rise = np.nonzero(np.diff(np.asarray(values["pressure"], dtype=float)[order]) > 0)[0]
+    if rise.size:
+        k = int(order[rise[0] + 1])
+        raise GncsimInputError(f"pressure rises with altitude at {alt[k]:g} m (it must fall as the altitude rises)",
+                               file=path, line=int(lines[k]) if lines is not None else None)
 
 ERA5_TIME_TOLERANCE = timedelta(hours=1)
 """How far outside a file's time range a launch time may be (ERA5's native step)."""
@@ -74,15 +110,32 @@ def _open_dataset(path: Path):
             "(pip install 'gncsim[weather]')",
             file=path,
         ) from exc
-    if not path.is_file():
-        raise GncsimInputError("weather file not found", file=path)
-    errors = []
-    for engine in ("netcdf4", "h5netcdf", "scipy"):
+    check_user_file(path, "weather file", MAX_WEATHER_BYTES)
+    kind = _netcdf_kind(path)
+    if kind is None:
+        raise GncsimInputError("weather file is not NetCDF (neither classic NetCDF nor NetCDF-4/HDF5)", file=path)
+    engines = ("netcdf4", "scipy") if kind == "classic" else ("netcdf4",)
+    problem = ""
+    for engine in engines:
         try:
             return xr.open_dataset(path, engine=engine)
         except Exception as exc:  # noqa: BLE001 - try the next engine
-            errors.append(f"{engine}: {exc}")
-    raise GncsimInputError("cannot be read as NetCDF (" + "; ".join(errors) + ")", file=path)
+            problem = problem or type(exc).__name__
+    raise GncsimInputError(f"weather file looks like {kind} NetCDF but cannot be read ({problem}); "
+                           f"is it complete? (reading NetCDF needs: pip install 'gncsim[weather]')", file=path)
+
+
+def _netcdf_kind(path: Path) -> str | None:
+    """``"classic"``, ``"NetCDF-4/HDF5"`` or ``None``, from the signature at the start of the file."""
+    with path.open("rb") as f:
+        head = f.read(4)
+        if head[:3] == b"CDF" and head[3:4] in (b"\x01", b"\x02", b"\x05"):
+            return "classic"
+        for offset in (0, 512, 1024, 2048, 4096):  # HDF5 superblock: 0 or a power of two >= 512
+            f.seek(offset)
+            if f.read(8) == b"\x89HDF\r\n\x1a\n":
+                return "NetCDF-4/HDF5"
+    return None
 
 
 def _find_name(ds, candidates, what: str, path: Path) -> str:
@@ -278,6 +331,8 @@ def _era5_profile(ds, path: Path, lat: float, lon: float, time: datetime, horizo
             f"fewer than two pressure levels with values at the site (time {times[it]})", file=path
         )
     alt = geometric_altitude(z[good] / G0)
+    _check_profile({"altitude": alt, "pressure": pressure[good], "temperature": t[good], "wind_east": u[good],
+                    "wind_north": v[good]}, path)
     order = np.argsort(alt)
     when = str(times[it]).replace("T", " ")
     source = (
@@ -393,7 +448,11 @@ def load_sounding_csv(path: str | Path, *, columns: dict[str, str] | None = None
             rows.append((lineno, cells))
     if header is None:
         raise GncsimInputError("the sounding is empty (no header line)", file=path)
-    found = ", ".join(repr(h) for h in header)
+    # the header is quoted in messages only when the file is a table of numbers (never another kind of file)
+    if rows and looks_numeric(rows[0][1]):
+        found = ", ".join(repr(h[:40]) for h in header[:40])
+    else:
+        found = f"none usable (line {header_line} is not a CSV header followed by rows of numbers)"
 
     # map quantity -> (column index, factor, offset, name used)
     chosen: dict[str, tuple[int, float, float, str]] = {}
@@ -449,12 +508,12 @@ def load_sounding_csv(path: str | Path, *, columns: dict[str, str] | None = None
                 value = float(cell)
             except ValueError:
                 raise GncsimInputError(
-                    f"column {name!r}: cannot read {cell!r} as a number" if cell else f"column {name!r} is empty",
+                    f"column {name!r}: not a number" if cell else f"column {name!r} is empty",
                     file=path,
                     line=lineno,
                 ) from None
             if not math.isfinite(value):
-                raise GncsimInputError(f"column {name!r}: {cell!r} is not a finite number", file=path, line=lineno)
+                raise GncsimInputError(f"column {name!r}: not a finite number", file=path, line=lineno)
             data[q][k] = value * factor + offset
 
     if "wind_speed" in data:
@@ -473,6 +532,12 @@ def load_sounding_csv(path: str | Path, *, columns: dict[str, str] | None = None
             raise GncsimInputError(
                 f"column {chosen[q][3]!r}: {q} must be positive (check its unit)", file=path, line=int(lines[bad[0]])
             )
+    names = {q: chosen[q][3] for q in ("altitude", "pressure", "temperature") if q in chosen}
+    for q in ("wind_east", "wind_north"):
+        if q in chosen:
+            names[q] = chosen[q][3]
+    _check_profile({"altitude": alt, "pressure": data["pressure"], "temperature": data["temperature"],
+                    "wind_east": east, "wind_north": north}, path, lines, names)
     try:
         return AtmosphereProfile(
             alt[order], data["pressure"][order], data["temperature"][order], east[order], north[order],

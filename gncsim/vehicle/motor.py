@@ -10,15 +10,16 @@ follow the impulse.
 
 from __future__ import annotations
 
-import csv
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import GncsimInputError
+from ..textfile import check_user_file, read_numeric_table, read_user_text
 
-__all__ = ["ThrustCurve", "load_thrust_curve", "parse_eng", "parse_thrust_csv"]
+__all__ = ["MAX_THRUST_N", "MAX_BURN_TIME_S", "ThrustCurve", "load_thrust_curve", "parse_eng", "parse_thrust_csv"]
 
 
 @dataclass(frozen=True)
@@ -75,19 +76,26 @@ class ThrustCurve:
         return ThrustCurve(t, f, self.name, self.source, self.propellant_mass)
 
 
+MAX_THRUST_N = 1e8
+"""Largest thrust accepted in a thrust curve, N (the largest solid motors give about 1.6e7 N)."""
+MAX_BURN_TIME_S = 600.0
+"""Latest time accepted in a thrust curve, s."""
+
+
 def _check(time: np.ndarray, thrust: np.ndarray, path: Path, lines: list[int]) -> ThrustCurve:
     if len(time) < 2:
         raise GncsimInputError("a thrust curve needs at least two points", file=path)
-    for k in range(1, len(time)):
-        if time[k] <= time[k - 1]:
+    for k in range(len(time)):
+        if not np.isfinite(time[k]) or not 0.0 <= time[k] <= MAX_BURN_TIME_S:
+            raise GncsimInputError(f"thrust curve time must be finite, non-negative and at most {MAX_BURN_TIME_S:g} s",
+                                   file=path, line=lines[k])
+        if k and time[k] <= time[k - 1]:
             raise GncsimInputError(
                 f"thrust curve time does not increase ({time[k - 1]:g} s then {time[k]:g} s)",
                 file=path, line=lines[k])
     for k, f in enumerate(thrust):
-        if not np.isfinite(f) or f < 0:
-            raise GncsimInputError(f"thrust must be finite and non-negative, got {f:g} N", file=path, line=lines[k])
-    if time[0] < 0:
-        raise GncsimInputError("thrust curve time must start at or after 0 s", file=path, line=lines[0])
+        if not np.isfinite(f) or not 0.0 <= f <= MAX_THRUST_N:
+            raise GncsimInputError(f"thrust must be finite, non-negative and at most {MAX_THRUST_N:g} N", file=path, line=lines[k])
     if time[0] > 0:
         time = np.insert(time, 0, 0.0)
         thrust = np.insert(thrust, 0, 0.0)
@@ -118,12 +126,12 @@ def parse_eng(text: str, path: Path | str = "<eng>") -> ThrustCurve:
             continue
         parts = line.split()
         if len(parts) < 2:
-            raise GncsimInputError(f"expected 'time thrust', got {raw.strip()!r}", file=path, line=n)
+            raise GncsimInputError("expected two numbers 'time thrust' on this line", file=path, line=n)
         try:
             times.append(float(parts[0]))
             forces.append(float(parts[1]))
         except ValueError:
-            raise GncsimInputError(f"cannot read numbers from {raw.strip()!r}", file=path, line=n) from None
+            raise GncsimInputError("expected two numbers 'time thrust' on this line", file=path, line=n) from None
         lines.append(n)
     if header is None:
         raise GncsimInputError("no RASP header line found", file=path)
@@ -132,39 +140,28 @@ def parse_eng(text: str, path: Path | str = "<eng>") -> ThrustCurve:
         prop = float(header[4])
     except ValueError:
         prop = None
+    if prop is not None and not (math.isfinite(prop) and prop > 0):
+        prop = None
     return ThrustCurve(curve.time, curve.thrust, header[0], str(path), prop)
 
 
 def parse_thrust_csv(text: str, path: Path | str = "<csv>") -> ThrustCurve:
     """Parse a two-column CSV of time (s) and thrust (N); one header line is allowed."""
     path = Path(path)
-    times, forces, lines = [], [], []
-    for n, row in enumerate(csv.reader(text.splitlines()), start=1):
-        if not row or not "".join(row).strip() or row[0].strip().startswith("#"):
-            continue
-        if len(row) < 2:
-            raise GncsimInputError(f"expected two columns 'time,thrust', got {','.join(row)!r}", file=path, line=n)
-        try:
-            t, f = float(row[0]), float(row[1])
-        except ValueError:
-            if not times:
-                continue  # header line
-            raise GncsimInputError(f"cannot read numbers from {','.join(row)!r}", file=path, line=n) from None
-        times.append(t)
-        forces.append(f)
-        lines.append(n)
-    curve = _check(np.array(times), np.array(forces), path, lines)
+    rows = read_numeric_table(path, "thrust curve", ("time", "thrust"), text=text)
+    curve = _check(np.array([r.values[0] for r in rows]), np.array([r.values[1] for r in rows]), path,
+                   [r.line for r in rows])
     return ThrustCurve(curve.time, curve.thrust, path.stem, str(path))
 
 
 def load_thrust_curve(path: str | Path) -> ThrustCurve:
     """Load a ``.eng`` or ``.csv`` thrust curve, raising :class:`GncsimInputError` on any problem."""
     path = Path(path)
-    if not path.is_file():
-        raise GncsimInputError("motor file not found", file=path)
-    text = path.read_text(errors="replace")
-    if path.suffix.lower() == ".eng":
+    suffix = path.suffix.lower()
+    if suffix not in (".eng", ".csv", ".txt"):
+        check_user_file(path, "motor file")
+        raise GncsimInputError("unknown thrust-curve format (use a RASP .eng or a time,thrust .csv)", file=path)
+    text = read_user_text(path, "motor file")
+    if suffix == ".eng":
         return parse_eng(text, path)
-    if path.suffix.lower() in (".csv", ".txt"):
-        return parse_thrust_csv(text, path)
-    raise GncsimInputError("unknown thrust-curve format (use a RASP .eng or a time,thrust .csv)", file=path)
+    return parse_thrust_csv(text, path)

@@ -140,9 +140,10 @@ def test_unparsable_and_ambiguous_columns(tmp_path):
         load_measured_log(NDRT, {"time": "Time (s)", "altitude": "bILBA"})
     path = tmp_path / "log.csv"
     path.write_text("t,h,v\n0,0,0\n0.1,1,x\n")
-    with pytest.raises(GncsimInputError, match=r"column 'v': cannot read 'x' as a number; columns found: 't', 'h', 'v'") as err:
+    with pytest.raises(GncsimInputError, match=r"column 'v': not a number") as err:
         load_measured_log(path, {"time": "t", "altitude": "h", "vertical_speed": "v"})
     assert err.value.line == 3
+    assert "'x'" not in str(err.value)  # the file's content is never quoted
 
 
 def test_bad_options(tmp_path):

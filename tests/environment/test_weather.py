@@ -158,7 +158,7 @@ def test_refuses_missing_or_unreadable_file(tmp_path):
         load_era5(tmp_path / "nope.nc", *NDRT_SITE)
     bad = tmp_path / "bad.nc"
     bad.write_text("not a netcdf file")
-    with pytest.raises(GncsimInputError, match="cannot be read as NetCDF"):
+    with pytest.raises(GncsimInputError, match="is not NetCDF"):
         load_era5(bad, *NDRT_SITE)
 
 
@@ -231,9 +231,10 @@ def test_sounding_missing_wind_and_unknown_mapping(tmp_path):
 def test_sounding_bad_value_names_line(tmp_path):
     path = tmp_path / "s.csv"
     path.write_text("altitude,pressure,temperature,u,v\n0,101325,288,0,0\n\n500,95000,n/a,1,1\n")
-    with pytest.raises(GncsimInputError, match="column 'temperature': cannot read 'n/a'") as err:
+    with pytest.raises(GncsimInputError, match="column 'temperature': not a number") as err:
         load_sounding_csv(path)
     assert err.value.line == 4
+    assert "n/a" not in str(err.value)  # the file's content is never quoted
     assert f"{path}:4:" in str(err.value)
 
 
