@@ -18,7 +18,7 @@ import yaml
 from pydantic import ValidationError
 
 from ..errors import GncsimInputError
-from ..textfile import read_user_text
+from ..textfile import MAX_TEXT_BYTES, check_user_file, read_user_text
 from .schema import UNION_TAGS, RocketFile
 
 __all__ = ["LoadedRocket", "load_rocket_file", "parse_rocket_text", "read_yaml_with_lines", "read_yaml_file", "validate_rocket_data",
@@ -203,7 +203,7 @@ def _construct(node, path, lines, constructor):
                                line=line, field=format_path(path) or None)
     try:
         return constructor.construct_object(node, deep=True)
-    except (yaml.YAMLError, ValueError, TypeError, OverflowError, AttributeError) as exc:
+    except Exception as exc:  # noqa: BLE001 - any failure of a constructor is a bad value
         kind = node.tag[len(_TAG):]
         detail = ""
         if kind == "timestamp" and isinstance(exc, ValueError):
@@ -385,9 +385,7 @@ def check_consistency(loaded: LoadedRocket, check_files: bool = True) -> None:
         if v is not None and v > length + 0.5 * length:
             raise err(f"{key} {v:g} m is far aft of the body (length {length:g} m)", "motor", key)
     if check_files:
-        p = loaded.resolve(m.file)
-        if not p.is_file():
-            raise err(f"motor file not found: {p}", "motor", "file")
+        _check_data_file(loaded, m.file, "motor file", ("motor", "file"))
     for k, f in enumerate(c.fins):
         if f.sweep_length is not None and f.sweep_deg is not None:
             raise err("give sweep_length or sweep_deg, not both", "fins", k, "sweep_deg")
@@ -420,25 +418,37 @@ def check_consistency(loaded: LoadedRocket, check_files: bool = True) -> None:
         if check_files:
             for key in ("power_off", "power_on"):
                 v = getattr(dc, key)
-                if v is not None and not loaded.resolve(v).is_file():
-                    raise err(f"drag curve file not found: {loaded.resolve(v)}", "aero", "drag_curve", key)
+                if v is not None:
+                    _check_data_file(loaded, v, "drag curve file", ("aero", "drag_curve", key))
     aero = c.aero
     if aero.source != "datcom" and (aero.tables is not None or aero.executable is not None):
         raise err("tables and executable are for source: datcom", "aero", "source")
-    if aero.tables is not None and check_files and not loaded.resolve(aero.tables).is_file():
-        raise err(f"aero table file not found: {loaded.resolve(aero.tables)}", "aero", "tables")
+    if aero.tables is not None and check_files:
+        _check_data_file(loaded, aero.tables, "aero table file", ("aero", "tables"))
     atm = c.environment.atmosphere
     if atm.model != "isa":
         if atm.file is None:
             raise err(f"atmosphere model '{atm.model}' needs a file", "environment", "atmosphere", "file")
-        if check_files and not loaded.resolve(atm.file).is_file():
-            raise err(f"weather file not found: {loaded.resolve(atm.file)}", "environment", "atmosphere", "file")
+        if check_files:
+            from ..environment.weather import MAX_WEATHER_BYTES
+
+            _check_data_file(loaded, atm.file, "weather file", ("environment", "atmosphere", "file"),
+                             MAX_WEATHER_BYTES if atm.model == "era5" else MAX_TEXT_BYTES)
         if atm.model == "era5" and c.environment.site.date is None:
             raise err("an ERA5 atmosphere needs the launch date and time", "environment", "site", "date")
     elif atm.file is not None:
         raise err("the ISA takes no file (set model: era5 or sounding)", "environment", "atmosphere", "file")
     if c.simulation.dt_descent < c.simulation.dt:
         raise err("dt_descent should not be smaller than dt", "simulation", "dt_descent")
+
+
+def _check_data_file(loaded: LoadedRocket, relative: str, what: str, field: tuple, max_bytes: int = MAX_TEXT_BYTES) -> None:
+    """Refuse a missing, special, unreadable or too large data file, at the field that names it."""
+    p = loaded.resolve(relative)
+    try:
+        check_user_file(p, what, max_bytes)
+    except GncsimInputError as exc:
+        raise loaded.error(f"{exc.message}: {p}", *field) from None
 
 
 def inertia_tensor(inertia) -> "np.ndarray":

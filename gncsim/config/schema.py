@@ -177,7 +177,7 @@ UNION_TAGS = ("apogee-trigger", "altitude-trigger", "after-trigger")
 def _trigger_kind(v) -> str | None:
     """Which kind of trigger ``v`` is, from its form: a text or the one key of its mapping."""
     if isinstance(v, str):
-        return "apogee-trigger"
+        return "apogee-trigger" if v == "apogee" else None
     if isinstance(v, dict):
         if "altitude" in v:
             return "altitude-trigger"

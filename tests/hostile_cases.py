@@ -1,0 +1,250 @@
+"""Shared machinery of the hostile-input tests: run the CLI, check the refusal, enumerate the schema.
+
+Every hostile case goes through the command line (typer's CliRunner, in process, so that a few hundred
+cases run in seconds; ``test_refusals_in_a_real_process`` in tests/config/test_hostile_inputs.py runs a
+sample of them in a subprocess too) and must end with exit status 2, exactly one line on stderr of the
+form ``error: file:line: field.path: message``, no traceback, nothing on stdout and no file written.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+ROCKETS = ROOT / "rockets"
+DATA = ROCKETS / "data"
+CALISTO = ROCKETS / "calisto.yaml"
+SECRET = "S3CRET-must-never-be-printed"
+"""A marker put into files that are not what they are named as; it must never appear in a message."""
+
+
+@dataclass
+class Outcome:
+    code: int
+    stdout: str
+    stderr: str
+    exception: BaseException | None
+
+
+def invoke(args, cwd: Path) -> Outcome:
+    """Run ``gncsim ARGS`` in process with ``cwd`` as the working directory."""
+    from typer.testing import CliRunner
+
+    from gncsim.cli import app
+
+    old = os.getcwd()
+    os.chdir(cwd)
+    try:
+        r = CliRunner().invoke(app, [str(a) for a in args])
+    finally:
+        os.chdir(old)
+    return Outcome(r.exit_code, r.stdout, r.stderr, r.exception)
+
+
+def snapshot(folder: Path) -> set:
+    """Every path under ``folder``, to check that a refused command wrote nothing."""
+    return {p.relative_to(folder) for p in folder.rglob("*")}
+
+
+def assert_refused(out: Outcome, file, line: int | None = None, field: str | None = None, *,
+                   before: set | None = None, folder: Path | None = None, absent: tuple[str, ...] = (SECRET,)) -> str:
+    """Check the promise for bad input and return the message line.
+
+    ``file`` must open the message; ``line`` (if given) must follow it; ``field`` (if given) must be the
+    field path right after the location. ``absent`` are strings that must not appear anywhere.
+    """
+    assert out.exception is None or isinstance(out.exception, SystemExit), repr(out.exception)
+    assert out.code == 2, (out.code, out.stdout, out.stderr)
+    assert "Traceback" not in out.stderr + out.stdout
+    lines = [x for x in out.stderr.splitlines() if x.strip()]
+    assert len(lines) == 1, out.stderr
+    msg = lines[0]
+    assert out.stdout.strip() == "", out.stdout
+    prefix = f"error: {file}:"
+    assert msg.startswith(prefix) or msg == f"error: {file}" or msg.startswith(f"error: {file}: "), (msg, prefix)
+    if line is not None:
+        assert msg.startswith(f"error: {file}:{line}: "), (msg, line)
+    if field is not None:
+        rest = msg[len(f"error: {file}:"):]
+        if line is not None:
+            rest = rest[len(f"{line}: "):]
+        else:
+            rest = rest.split(": ", 1)[1] if rest[:1].isdigit() else rest.lstrip()
+        assert rest.startswith(f"{field}: "), (msg, field)
+    for s in absent:
+        assert s not in msg, msg
+    if before is not None:
+        assert snapshot(folder) == before, "a refused command wrote files"
+    return msg
+
+
+# ----------------------------------------------------------------------------- rocket files
+
+
+def calisto_data() -> dict:
+    """Calisto's rocket file as data, with absolute data paths."""
+    data = yaml.safe_load(CALISTO.read_text())
+    data["motor"]["file"] = str(DATA / data["motor"]["file"].removeprefix("data/"))
+    for key in ("power_off", "power_on"):
+        data["aero"]["drag_curve"][key] = str(DATA / data["aero"]["drag_curve"][key].removeprefix("data/"))
+    return data
+
+
+def dump(data) -> str:
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=False, allow_unicode=True)
+
+
+def key_lines(text: str) -> dict:
+    """``{path: line}`` of every key and item of a YAML text (1-based lines)."""
+    out: dict = {}
+
+    def walk(node, path):
+        if isinstance(node, yaml.MappingNode):
+            for k, v in node.value:
+                out[path + (k.value,)] = k.start_mark.line + 1
+                walk(v, path + (k.value,))
+        elif isinstance(node, yaml.SequenceNode):
+            for i, v in enumerate(node.value):
+                out[path + (i,)] = v.start_mark.line + 1
+                walk(v, path + (i,))
+
+    walk(yaml.compose(text), ())
+    return out
+
+
+def field_name(path) -> str:
+    s = ""
+    for p in path:
+        s += f"[{p}]" if isinstance(p, int) else ("." if s else "") + p
+    return s
+
+
+def set_path(data, path, value, min_items: dict | None = None):
+    """Put ``value`` at ``path`` in ``data``, creating mappings and lists on the way."""
+    node = data
+    for k, key in enumerate(path[:-1]):
+        nxt = path[k + 1]
+        if isinstance(key, int):
+            while len(node) <= key:
+                node.append({} if not isinstance(nxt, int) else [])
+            if not isinstance(node[key], (dict, list)):
+                node[key] = {} if not isinstance(nxt, int) else []
+            node = node[key]
+        else:
+            if not isinstance(node.get(key), (dict, list)) or (isinstance(nxt, int) != isinstance(node.get(key), list)):
+                node[key] = [] if isinstance(nxt, int) else {}
+            node = node[key]
+    last = path[-1]
+    if isinstance(last, int):
+        n = (min_items or {}).get(path[:-1], 1)
+        node[:] = [value] * max(n, last + 1)
+    else:
+        node[last] = value
+    return data
+
+
+@dataclass(frozen=True)
+class NumberField:
+    """A number of the rocket-file schema: its path, JSON type and bounds."""
+
+    path: tuple
+    kind: str  # "number" or "integer"
+    minimum: float | None
+    maximum: float | None
+    exclusive_minimum: float | None
+    exclusive_maximum: float | None
+    min_items: int = 1  # of its list, when the path ends in a list index
+
+    def accepts(self, v) -> bool:
+        if isinstance(v, float) and not math.isfinite(v):
+            return False
+        if self.kind == "integer" and not (isinstance(v, int) and not isinstance(v, bool)):
+            return False
+        if self.minimum is not None and v < self.minimum:
+            return False
+        if self.maximum is not None and v > self.maximum:
+            return False
+        if self.exclusive_minimum is not None and v <= self.exclusive_minimum:
+            return False
+        if self.exclusive_maximum is not None and v >= self.exclusive_maximum:
+            return False
+        return True
+
+    @property
+    def reported_path(self) -> tuple:
+        """Where the error is reported: a principal/tensor inertia at the inertia field, a list item at its index."""
+        if "inertia" in self.path:
+            return self.path[: self.path.index("inertia") + 1]
+        return self.path
+
+    def __str__(self) -> str:
+        return field_name(self.path)
+
+
+def number_fields(model=None) -> list[NumberField]:
+    """Every number and integer of the rocket-file schema, walked from its JSON Schema.
+
+    Lists of objects are entered at index 0; mappings of objects at the key ``wet_mass``; of a union,
+    every member is walked (the trigger's altitude and after, inertia as a principal list).
+    """
+    from gncsim.config.schema import RocketFile
+
+    schema = (model or RocketFile).model_json_schema()
+    defs = schema.get("$defs", {})
+    out: list[NumberField] = []
+    seen = set()
+
+    def resolve(s):
+        while "$ref" in s:
+            s = defs[s["$ref"].split("/")[-1]]
+        return s
+
+    def walk(s, path, min_items=1):
+        s = resolve(s)
+        for key in ("anyOf", "oneOf"):
+            if key in s:
+                members = [m for m in s[key] if resolve(m).get("type") != "null"]
+                if path and path[-1] == "inertia":
+                    members = members[:1]  # the principal form; the tensor form is tested by hand
+                for m in members:
+                    walk(m, path, min_items)
+                return
+        t = s.get("type")
+        if t == "object":
+            for name, sub in s.get("properties", {}).items():
+                walk(sub, path + (name,))
+            extra = s.get("additionalProperties")
+            if isinstance(extra, dict) and extra:
+                walk(extra, path + ("wet_mass",))
+        elif t == "array":
+            walk(s.get("items", {}), path + (0,), s.get("minItems", 1))
+        elif t in ("number", "integer") and path not in seen:
+            seen.add(path)
+            out.append(NumberField(path, t, s.get("minimum"), s.get("maximum"), s.get("exclusiveMinimum"),
+                                   s.get("exclusiveMaximum"), min_items))
+
+    walk(schema, ())
+    return out
+
+
+def rocket_with(field: NumberField, value) -> dict:
+    """Calisto's data with ``value`` at ``field`` (and what the field needs around it)."""
+    data = calisto_data()
+    min_items = {field.path[:-1]: field.min_items} if isinstance(field.path[-1], int) else None
+    if "inertia" in field.path:
+        base = list(data["mass"][field.path[1]]["inertia"])
+        base[field.path[-1]] = value
+        data["mass"][field.path[1]]["inertia"] = base
+        return data
+    return set_path(data, field.path, value, min_items)
+
+
+def python_exe() -> str:
+    return sys.executable
