@@ -79,7 +79,7 @@ def check_user_file(path: str | Path, what: str, max_bytes: int = MAX_TEXT_BYTES
     if not stat.S_ISREG(st.st_mode):
         raise GncsimInputError(f"{what} is not a regular file (a device, pipe or socket)", file=path)
     if st.st_size > max_bytes:
-        raise GncsimInputError(f"{what} is {_size_text(st.st_size)}; the limit is {_size_text(max_bytes)}", file=path)
+        raise GncsimInputError(f"{what} is {st.st_size} bytes, more than the limit of {_size_text(max_bytes)}", file=path)
     return path
 
 

@@ -9,6 +9,7 @@ form ``error: file:line: field.path: message``, no traceback, nothing on stdout 
 from __future__ import annotations
 
 import copy
+import functools
 import math
 import os
 import sys
@@ -88,9 +89,18 @@ def assert_refused(out: Outcome, file, line: int | None = None, field: str | Non
 # ----------------------------------------------------------------------------- rocket files
 
 
+_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_FAST_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
+@functools.lru_cache(maxsize=None)
+def _load(path: Path):
+    return yaml.load(path.read_text(), Loader=_FAST_LOADER)
+
+
 def calisto_data() -> dict:
     """Calisto's rocket file as data, with absolute data paths."""
-    data = yaml.safe_load(CALISTO.read_text())
+    data = copy.deepcopy(_load(CALISTO))
     data["motor"]["file"] = str(DATA / data["motor"]["file"].removeprefix("data/"))
     for key in ("power_off", "power_on"):
         data["aero"]["drag_curve"][key] = str(DATA / data["aero"]["drag_curve"][key].removeprefix("data/"))
@@ -98,7 +108,7 @@ def calisto_data() -> dict:
 
 
 def dump(data) -> str:
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=False, allow_unicode=True)
+    return yaml.dump(data, Dumper=_FAST_DUMPER, sort_keys=False, default_flow_style=False, allow_unicode=True)
 
 
 def key_lines(text: str) -> dict:
@@ -115,7 +125,7 @@ def key_lines(text: str) -> dict:
                 out[path + (i,)] = v.start_mark.line + 1
                 walk(v, path + (i,))
 
-    walk(yaml.compose(text), ())
+    walk(yaml.compose(text, Loader=_FAST_LOADER), ())
     return out
 
 
@@ -248,3 +258,73 @@ def rocket_with(field: NumberField, value) -> dict:
 
 def python_exe() -> str:
     return sys.executable
+
+
+# ----------------------------------------------------------------------------- data files
+
+FILE_KINDS = ("missing", "directory", "/dev/null", "/dev/zero", "huge", "empty", "binary", "not utf-8", "another file")
+"""Ways a path named as a data file can fail to be one."""
+AT_THE_FIELD = {"missing", "directory", "/dev/null", "/dev/zero", "huge"}
+"""Kinds refused at the rocket-file field that names the file (the others in the data file itself)."""
+
+
+def bad_file(kind: str, folder: Path, suffix: str, limit: int | None = None) -> Path:
+    """A path of ``kind`` (see :data:`FILE_KINDS`) with ``suffix``; ``limit`` is the size limit of "huge"."""
+    from gncsim.textfile import MAX_TEXT_BYTES
+
+    if kind in ("/dev/null", "/dev/zero"):
+        return Path(kind)
+    path = folder / f"bad_{kind.replace(' ', '_').replace('-', '_')}{suffix}"
+    if kind == "missing":
+        return path
+    if kind == "directory":
+        path.mkdir()
+    elif kind == "huge":
+        with path.open("wb") as f:  # sparse: no disk space used
+            f.truncate((limit or MAX_TEXT_BYTES) + 1)
+    elif kind == "empty":
+        path.write_bytes(b"")
+    elif kind == "binary":
+        path.write_bytes(b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR" + bytes(range(256)))
+    elif kind == "not utf-8":
+        path.write_bytes(b"0,1\n0.5,\xff\xfe\n")
+    elif kind == "another file":
+        path.write_text(f"root:x:0:0:{SECRET}:/root:/bin/bash\ndaemon:x:1:1:{SECRET}:/usr/sbin:/usr/sbin/nologin\n")
+    return path
+
+
+def write_rocket(folder: Path, data: dict, name: str = "rocket.yaml") -> tuple[Path, dict]:
+    """Write rocket data; return the path and the line of every key."""
+    text = dump(data)
+    path = folder / name
+    path.write_text(text)
+    return path, key_lines(text)
+
+
+def ndrt_data() -> dict:
+    """The NDRT 2020 rocket file (ERA5 weather) as data, with absolute data paths."""
+    data = copy.deepcopy(_load(ROCKETS / "ndrt_2020.yaml"))
+    data["motor"]["file"] = str(DATA / data["motor"]["file"].removeprefix("data/"))
+    data["environment"]["atmosphere"]["file"] = str(DATA / data["environment"]["atmosphere"]["file"].removeprefix("data/"))
+    return data
+
+
+def refuse_validate(folder: Path, data: dict, file_kind: str | None, bad: Path, field: tuple, line_in_data=None):
+    """Validate rocket ``data`` that names ``bad`` at ``field`` and check the refusal.
+
+    A file-level problem (:data:`AT_THE_FIELD`) must be reported at the rocket file's line of ``field``;
+    any other at the data file (and at ``line_in_data`` when given).
+    """
+    rocket, lines = write_rocket(folder, data)
+    work = folder / "work"
+    work.mkdir(exist_ok=True)
+    before = snapshot(work)
+    out = invoke(["validate", rocket], cwd=work)
+    if file_kind in AT_THE_FIELD:
+        msg = assert_refused(out, rocket, lines[field], field_name(field), before=before, folder=work)
+        assert str(bad) in msg
+        if file_kind == "huge":
+            assert "limit" in msg
+    else:
+        msg = assert_refused(out, bad, line_in_data, None, before=before, folder=work)
+    return msg

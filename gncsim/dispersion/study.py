@@ -198,8 +198,6 @@ def load_study(path: str | Path) -> Study:
         For any problem in either file, naming the file, line and field.
     """
     path = Path(path)
-    if not path.is_file():
-        raise GncsimInputError("file not found", file=path)
     data, lines = read_yaml_file(path, "Monte Carlo file")
     if isinstance(data, dict) and "rocket" in data and "body" not in data:
         mc = _validate(MonteCarloFile, data, path, lines, ())

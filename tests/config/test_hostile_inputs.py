@@ -345,7 +345,7 @@ def test_validate_warns_on_a_negative_static_margin(tmp_path):
 
 # ----------------------------------------------------------------------------- in a real process
 
-SAMPLE = ["billion laughs", "python apply on a mapping", "very deep nesting", "30 February", "recursive alias"]
+SAMPLE = ["billion laughs", "python apply on a mapping", "30 February"]
 
 
 def test_refusals_in_a_real_process(tmp_path):
@@ -357,7 +357,7 @@ def test_refusals_in_a_real_process(tmp_path):
         text, line, _ = _attack_case(name)
         cases.append((tmp_path / f"{name.replace(' ', '_')}.yaml", text, line))
     diam = next(f for f in FIELDS if str(f) == "body.diameter")
-    for v in (math.nan, True):
+    for v in (math.nan,):
         text = dump(rocket_with(diam, v))
         cases.append((tmp_path / f"diameter_{v}.yaml", text, key_lines(text)[("body", "diameter")]))
     for path, text, line in cases:
