@@ -106,7 +106,7 @@ def _open_dataset(path: Path):
         import xarray as xr
     except ImportError as exc:  # pragma: no cover - depends on the installation
         raise GncsimInputError(
-            "reading ERA5 NetCDF files needs xarray with netCDF4 or h5netcdf "
+            "reading ERA5 NetCDF files needs xarray with netCDF4 "
             "(pip install 'gncsim[weather]')",
             file=path,
         ) from exc
@@ -114,6 +114,8 @@ def _open_dataset(path: Path):
     kind = _netcdf_kind(path)
     if kind is None:
         raise GncsimInputError("weather file is not NetCDF (neither classic NetCDF nor NetCDF-4/HDF5)", file=path)
+    if kind == "classic":
+        _check_classic_complete(path)
     engines = ("netcdf4", "scipy") if kind == "classic" else ("netcdf4",)
     problem = ""
     for engine in engines:
@@ -123,6 +125,34 @@ def _open_dataset(path: Path):
             problem = problem or type(exc).__name__
     raise GncsimInputError(f"weather file looks like {kind} NetCDF but cannot be read ({problem}); "
                            f"is it complete? (reading NetCDF needs: pip install 'gncsim[weather]')", file=path)
+
+
+def _check_classic_complete(path: Path) -> None:
+    """Refuse a classic NetCDF file whose data stop before its header says they end.
+
+    The netCDF library reads the missing part of a truncated classic file as fill values without an
+    error, which would give a wrong profile; the header states where every variable lies, so a
+    memory map of the file (nothing is read) shows whether the file holds all of it.
+    """
+    import gc
+    import warnings
+
+    from scipy.io import netcdf_file
+
+    failure = None
+    with warnings.catch_warnings():  # scipy warns when a map is closed while views of it live; they die here
+        warnings.simplefilter("ignore", RuntimeWarning)
+        try:
+            f = netcdf_file(path, "r", mmap=True)
+            f.variables.clear()
+            f.close()
+            del f
+        except Exception as exc:  # noqa: BLE001 - any failure means the file is not complete
+            failure = type(exc).__name__
+        gc.collect()
+    if failure is not None:
+        raise GncsimInputError(f"weather file is damaged or truncated: its classic NetCDF header does not match "
+                               f"its size ({failure})", file=path)
 
 
 def _netcdf_kind(path: Path) -> str | None:
