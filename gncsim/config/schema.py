@@ -14,7 +14,7 @@ from typing import Annotated, Literal, Union
 
 import math
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag, field_validator, model_validator
 
 from ..dispersion.config import DispersionsConfig
 
@@ -36,6 +36,22 @@ Angle = Annotated[float, Field(ge=-360, le=360)]
 """An angle, degrees."""
 MAX_FLIGHT_STEPS = 1_000_000
 """Most RK4 steps a flight may take: ``max_time / dt`` must not exceed it."""
+
+
+# the ±1e6 bound of an inertia value is checked by MassState._shape and documented here; it is not a
+# constraint of the type, because the uncertainty code reads a principal inertia's range as (0, inf)
+_InertiaValue = Annotated[float, Field(json_schema_extra={"minimum": -1e6, "maximum": 1e6})]
+
+
+def _whole_number(v):
+    """A float with an integral value (4.0) as the integer it is; anything else unchanged for strict checking."""
+    if isinstance(v, float) and v.is_integer() and abs(v) < 2**63:
+        return int(v)
+    return v
+
+
+Integer = Annotated[int, BeforeValidator(_whole_number)]
+"""An integer: an int, or a float with an integral value; never a boolean or text."""
 
 
 class _Strict(BaseModel):
@@ -74,7 +90,7 @@ class FinSetConfig(_Strict):
     """A set of identical trapezoidal fins spaced evenly around the body."""
 
     name: str = "fins"
-    count: Annotated[int, Field(ge=1, le=8)] = Field(description="Number of fins.")
+    count: Annotated[Integer, Field(ge=1, le=8)] = Field(description="Number of fins.")
     root_chord: Annotated[float, Field(gt=0, le=10)] = Field(description="Exposed root chord, m.")
     tip_chord: Annotated[float, Field(ge=0, le=10)] = Field(description="Tip chord, m.")
     span: Annotated[float, Field(gt=0, le=10)] = Field(description="Exposed span (root to tip), m.")
@@ -98,7 +114,7 @@ class MassState(_Strict):
     mass: Annotated[float, Field(gt=0, le=100_000)] = Field(description="Mass, kg.")
     cg: Station | None = Field(None, description="CG station, m from the nose tip. Wet CG may be omitted when "
                                                "motor.propellant_station is given.")
-    inertia: list[Annotated[float, Field(ge=-1e6, le=1e6)]] | list[list[Annotated[float, Field(ge=-1e6, le=1e6)]]] = Field(
+    inertia: list[_InertiaValue] | list[list[_InertiaValue]] = Field(
         description="Inertia about the CG in body axes, kg·m²: principal [Ixx (roll), Iyy, Izz] or the full "
                     "symmetric 3×3 tensor; each value finite, within ±1e6.")
 
@@ -241,7 +257,7 @@ class TurbulenceConfig(_Strict):
     correlation: Annotated[float, Field(ge=0, lt=1)] = Field(0.9, description="Correlation ρ between samples step apart, eq. (11).")
     vertical_scale: Annotated[float, Field(ge=0, le=1)] = Field(0.5, description="Attenuation k_w of the vertical component, eq. (13).")
     step: Annotated[float, Field(ge=1, le=1000)] = Field(10.0, description="Altitude step between AR(1) samples, m.")
-    seed: Annotated[int, Field(ge=0, le=2**32 - 1)] | None = Field(None, description="Random seed (default: a fixed seed, so flights repeat).")
+    seed: Annotated[Integer, Field(ge=0, le=2**32 - 1)] | None = Field(None, description="Random seed (default: a fixed seed, so flights repeat).")
 
 
 class WindConfig(_Strict):

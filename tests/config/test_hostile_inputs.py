@@ -78,10 +78,17 @@ def test_number_given_as_boolean_or_text_is_refused(tmp_path, field, value, word
 
 
 @pytest.mark.parametrize("field", [f for f in FIELDS if f.kind == "integer"], ids=str)
-@pytest.mark.parametrize("value", [1.5, True, "4", 2**64], ids=["1.5", "true", "quoted", "2^64"])
+@pytest.mark.parametrize("value", [1.5, True, "4", 2**64, 1e300], ids=["1.5", "true", "quoted", "2^64", "1e300"])
 def test_integer_given_otherwise_is_refused(tmp_path, field, value):
     text = dump(rocket_with(field, value))
     _refuse_file(tmp_path, text, key_lines(text)[field.path], field_name(field.path))
+
+
+def test_a_whole_float_is_an_integer(tmp_path):
+    """`count: 4.0` is four fins (a sweep or a dispersion writes floats), `count: 4.5` is not."""
+    data = calisto_data()
+    data["fins"][0]["count"] = 4.0
+    assert parse_rocket_text(dump(data)).config.fins[0].count == 4
 
 
 @pytest.mark.parametrize("field", [f for f in FIELDS if f.kind == "number" and f.path[0] != "dispersions"], ids=str)
