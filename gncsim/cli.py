@@ -10,6 +10,7 @@ starts fast.
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 from typing import List, Optional
@@ -91,12 +92,11 @@ def _file_kind(path: Path) -> str:
     """``"montecarlo"`` for a Monte Carlo file (it names a ``rocket:`` and has no ``body:``, the rule of
     :func:`gncsim.dispersion.study.load_study`), ``"dispersed"`` for a rocket file with a
     ``dispersions:`` section, else ``"rocket"``."""
-    from .config.loader import read_yaml_with_lines
+    from .config.loader import read_yaml_file
     from .errors import GncsimInputError
-    from .textfile import read_user_text
 
     try:
-        data, _ = read_yaml_with_lines(read_user_text(path, "file"), path)
+        data, _ = read_yaml_file(path, "file")
     except GncsimInputError:
         return "rocket"  # unreadable: the rocket-file loader reports it in its own words
     if isinstance(data, dict) and "rocket" in data and "body" not in data:
@@ -123,22 +123,36 @@ def _validate_dispersions(path: Path) -> Path:
 
 @app.command()
 def validate(rocket: Path = typer.Argument(..., help="Rocket file, or Monte Carlo file naming one (YAML).")) -> None:
-    """Check a rocket file, or a Monte Carlo file and its rocket, and report the first problem, or OK."""
+    """Check a rocket file, or a Monte Carlo file and its rocket, and report the first problem, or OK (with a
+    warning if the rocket is unstable)."""
     from .errors import GncsimInputError
 
     try:
         if _file_kind(rocket) != "rocket":
             rocket = _validate_dispersions(rocket)  # then the rocket file it names, as below
-        from .build import load_model
+        from .build import build_model
+        from .config.loader import load_rocket_file
 
-        model = load_model(rocket)
+        loaded = load_rocket_file(rocket)
+        model = build_model(loaded)
+        r = model.rocket
+        margins = {which: r.static_margin(0.3, mass) for which, mass in (("wet", r.mass.wet_mass), ("dry", r.mass.dry_mass))}
+        for which, margin in margins.items():
+            if not math.isfinite(margin):
+                raise loaded.error(f"the static margin at Mach 0.3 ({which} mass) is not a number: check the mass, CG "
+                                   f"and geometry", "mass", which, "cg")
     except GncsimInputError as exc:
         _fail_input(exc)
-    r = model.rocket
-    typer.echo(f"{rocket}: OK — {r.name}: length {r.geometry.length:.3f} m, diameter {r.geometry.diameter:.4f} m, "
+    warnings = [loaded.error(f"static margin at Mach 0.3 is {margin:.2f} cal with the {which} mass: the CG is aft of "
+                             f"the CP and the rocket is unstable", "mass", which, "cg")
+                for which, margin in margins.items() if margin < 0]
+    typer.echo(f"{rocket}: OK{' (with warnings)' if warnings else ''} — {r.name}: length {r.geometry.length:.3f} m, "
+               f"diameter {r.geometry.diameter:.4f} m, "
                f"{sum(f.count for f in r.geometry.fin_sets)} fins, motor {r.motor.name} "
                f"({r.motor.total_impulse:.0f} N·s, {r.motor.burn_time:.2f} s), static margin at Mach 0.3 "
-               f"{r.static_margin(0.3, r.mass.wet_mass):.2f} cal, {len(r.parachutes)} parachute(s)")
+               f"{margins['wet']:.2f} cal, {len(r.parachutes)} parachute(s)")
+    for w in warnings:
+        typer.echo(f"warning: {w.format()}", err=True)
 
 
 def _aero_table_text(tables, title: str) -> str:

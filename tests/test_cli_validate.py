@@ -80,7 +80,7 @@ def test_a_rocket_file_with_dispersions(tmp_path, rocket_text):
 # (what is broken, edit of the Monte Carlo text, which file the message names, its field)
 MC_ERRORS = [
     ("unknown parameter", ("wet_mass:", "wet_mas:"), "mc", "dispersions.parameters.wet_mas"),
-    ("negative 3 sigma", ("{gaussian: 0.3}", "{gaussian: -0.3}"), "mc", "dispersions.parameters.wet_mass"),
+    ("negative 3 sigma", ("{gaussian: 0.3}", "{gaussian: -0.3}"), "mc", "dispersions.parameters.wet_mass.gaussian"),
     ("reversed bounds", ("[0.9, 1.1]", "[1.1, 0.9]"), "mc", "dispersions.parameters.k_ca"),
     ("unknown distribution key", ("{gaussian: 1.5, mean: 84}", "{gaussian: 1.5, median: 84}"), "mc",
      "dispersions.parameters.rail_elevation.median"),

@@ -27,11 +27,11 @@ def test_malformed_paths_are_not_paths(text):
 
 
 @pytest.mark.parametrize("path, leaf, interval", [
-    (("body", "diameter"), float, Interval(0.0, math.inf, lower_open=True)),
+    (("body", "diameter"), float, Interval(0.0, 5.0, lower_open=True)),
     (("environment", "rail", "elevation_deg"), float, Interval(0.0, 90.0, lower_open=True)),
     (("environment", "rail", "azimuth_deg"), float, Interval(0.0, 360.0, upper_open=True)),
-    (("environment", "site", "elevation"), float, Interval()),
-    (("fins", 0, "span"), float, Interval(0.0, math.inf, lower_open=True)),
+    (("environment", "site", "elevation"), float, Interval(-500.0, 9000.0)),
+    (("fins", 0, "span"), float, Interval(0.0, 10.0, lower_open=True)),
     (("environment", "wind", "turbulence", "correlation"), float, Interval(0.0, 1.0, upper_open=True)),
 ])
 def test_field_types_and_intervals_come_from_the_schema(path, leaf, interval):
