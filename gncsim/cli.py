@@ -63,9 +63,12 @@ def fly(
     """Simulate one flight from ignition to landing and report it."""
     from .errors import GncsimInputError
 
+    out_dir = out if out is not None else Path("flights") / rocket.stem
     try:
         from .build import load_model
+        from .outputs import StagedFolder
 
+        folder = StagedFolder(out_dir, "--out") if (not no_log or plots) else None  # refused before flying
         model = load_model(rocket)
     except GncsimInputError as exc:
         _fail_input(exc)
@@ -75,20 +78,23 @@ def fly(
 
     result = simulate(build_plant(model))
     summary = result.summary()
-    out_dir = out if out is not None else Path("flights") / rocket.stem
     written = []
-    if not no_log or plots:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    if not no_log:
-        flog = result.flight_log()
-        written.append(flog.to_csv(out_dir / "log.csv"))
-        written.append(flog.to_parquet(out_dir / "log.parquet"))
-        (out_dir / "summary.json").write_text(json.dumps(summary, default=_json_default, indent=2) + "\n")
-        written.append(out_dir / "summary.json")
-    if plots:
-        from .analysis.plots import plot_flight
+    if folder is not None:
+        try:
+            with folder as stage:
+                if not no_log:
+                    flog = result.flight_log()
+                    written.append(flog.to_csv(stage / "log.csv"))
+                    written.append(flog.to_parquet(stage / "log.parquet"))
+                    (stage / "summary.json").write_text(json.dumps(summary, default=_json_default, indent=2) + "\n")
+                    written.append(stage / "summary.json")
+                if plots:
+                    from .analysis.plots import plot_flight
 
-        written.extend(plot_flight(result.flight_log(), out_dir, title=model.rocket.name))
+                    written.extend(plot_flight(result.flight_log(), stage, title=model.rocket.name))
+                written = [folder.final(p) for p in written]
+        except GncsimInputError as exc:
+            _fail_input(exc)
     if as_json:
         _print_json(summary)
     else:
@@ -140,6 +146,10 @@ def datcom(
     from .errors import GncsimInputError
 
     try:
+        if output is not None:
+            from .outputs import check_output_file
+
+            check_output_file(output, "-o")  # refused before any work
         if parse is not None:
             from .aero.datcom import output_to_dict, parse_output, write_csv
 
@@ -173,7 +183,9 @@ def datcom(
         deck = write_deck(geometry, grid.mach, grid.altitude, grid.alpha_deg, grid.xcg, caseid=loaded.config.name.upper()[:60],
                           stmach=grid.stmach, tsmach=grid.tsmach)
         if output is not None:
-            output.write_text(deck)
+            from .outputs import write_text_atomic
+
+            write_text_atomic(output, deck, "-o")
             typer.echo(f"wrote {output}", err=run and as_json)
         elif not run:
             sys.stdout.write(deck)
@@ -194,18 +206,23 @@ def compare(
                                                                   "vertical_speed=COL|derive,...' or a mapping file."),
     preset: Optional[str] = typer.Option(None, "--preset", help="A known log layout: ndrt_2020, bella_lui_2020."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder for the plot (default flights/<rocket file name>)."),
-    time_offset: float = typer.Option(0.0, "--time-offset", help="Seconds to add to the log's time (align ignition)."),
+    time_offset: float = typer.Option(0.0, "--time-offset", help="Seconds to add to the log's time (align ignition); "
+                                                                 "finite, at most a day (86400 s) either way."),
     as_json: bool = typer.Option(False, "--json", help="Print the errors as one JSON object."),
 ) -> None:
     """Fly the rocket and overlay the simulation on a measured flight log."""
     from .errors import GncsimInputError
 
+    out_dir = out if out is not None else Path("flights") / rocket.stem
     try:
-        from .analysis.compare import compare_flight, comparison_table, plot_comparison
+        from .analysis.compare import check_time_offset, compare_flight, comparison_table, plot_comparison
         from .analysis.measured_log import load_measured_log, parse_column_mapping
         from .build import build_plant, load_model
         from .flight.simulation import simulate
+        from .outputs import StagedFolder
 
+        check_time_offset(time_offset)
+        folder = StagedFolder(out_dir, "--out")  # refused before flying
         mapping = parse_column_mapping(columns) if columns else None
         measured = load_measured_log(log, mapping, preset=preset)
         model = load_model(rocket)
@@ -213,10 +230,12 @@ def compare(
         cmp = compare_flight(result, measured, time_offset_s=time_offset)
     except GncsimInputError as exc:
         _fail_input(exc)
-    out_dir = out if out is not None else Path("flights") / rocket.stem
-    out_dir.mkdir(parents=True, exist_ok=True)
-    png = plot_comparison(result, measured, out_dir / "comparison.png", title=f"{model.rocket.name} vs {log.name}",
-                          time_offset_s=time_offset)
+    try:
+        with folder as stage:
+            png = folder.final(plot_comparison(result, measured, stage / "comparison.png",
+                                               title=f"{model.rocket.name} vs {log.name}", time_offset_s=time_offset))
+    except GncsimInputError as exc:
+        _fail_input(exc)
     if as_json:
         _print_json({**cmp.to_dict(), "plot": str(png)})
     else:
@@ -231,12 +250,16 @@ def compare(
 @app.command()
 def montecarlo(
     file: Path = typer.Argument(..., help="Rocket file with a dispersions section, or a Monte Carlo file naming one."),
-    n: Optional[int] = typer.Option(None, "--n", help="Number of samples (default: the file's, else 100)."),
-    seed: Optional[int] = typer.Option(None, "--seed", help="Seed: reproduces every sample bit for bit."),
+    n: Optional[str] = typer.Option(None, "--n", metavar="N", help="Number of samples, 1 to 1,000,000 "
+                                                                   "(default: the file's)."),
+    seed: Optional[str] = typer.Option(None, "--seed", metavar="S", help="Seed, 0 to 2^63-1: reproduces every sample "
+                                                                        "bit for bit."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Run folder (default montecarlo-<file name>)."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as one JSON object."),
-    workers: Optional[int] = typer.Option(None, "--workers", help="Local worker processes (default: the cores)."),
-    dask: Optional[str] = typer.Option(None, "--dask", help="Dask scheduler address, or 'local' for a LocalCluster."),
+    workers: Optional[str] = typer.Option(None, "--workers", metavar="N", help="Local worker processes (default: the "
+                                                                              "cores; at most four per core)."),
+    dask: Optional[str] = typer.Option(None, "--dask", help="Dask scheduler address [tcp|tls|ws|wss|ucx://]HOST:PORT, "
+                                                            "or 'local' for a LocalCluster."),
     resume: Optional[Path] = typer.Option(None, "--resume", help="Continue an interrupted run in this folder."),
     require: List[str] = typer.Option([], "--require", help="A requirement such as 'apogee_m.p05 > 3000' (repeatable)."),
     no_plots: bool = typer.Option(False, "--no-plots", help="Skip the dispersion plots."),
@@ -258,10 +281,12 @@ def montecarlo(
 def sweep(
     file: Path = typer.Argument(..., help="Rocket file (YAML)."),
     param: List[str] = typer.Option(..., "--param", help="PATH=START:STOP:COUNT, e.g. environment.wind.speed=0:10:6 "
-                                                         "(one or two)."),
+                                                         "(one or two; COUNT at most 10,000, the grid at most "
+                                                         "100,000 points)."),
     as_json: bool = typer.Option(False, "--json", help="Print the table as one JSON object."),
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder for the table and plot (default sweep-<file name>)."),
-    workers: Optional[int] = typer.Option(None, "--workers", help="Local worker processes."),
+    workers: Optional[str] = typer.Option(None, "--workers", metavar="N", help="Local worker processes (at most four "
+                                                                              "per core)."),
 ) -> None:
     """Run a one- or two-parameter grid and tabulate and plot the outcomes."""
     from .errors import GncsimInputError
@@ -283,9 +308,29 @@ def schema() -> None:
     sys.stdout.write(json.dumps(RocketFile.model_json_schema(), indent=2) + "\n")
 
 
-def main() -> None:
-    """Entry point of the ``gncsim`` script."""
-    app()
+def main(args: Optional[List[str]] = None) -> None:
+    """Entry point of the ``gncsim`` script.
+
+    A usage error (an unknown option, a value of the wrong type, a missing argument) is one line on
+    stderr and exit status 2, like every other input error.
+    """
+    try:
+        code = app(args=args, prog_name="gncsim", standalone_mode=False)
+    except typer.TyperException as exc:
+        ctx = getattr(exc, "ctx", None)
+        if type(exc).__name__ == "NoArgsIsHelpError" and ctx is not None:
+            text = ctx.get_help()  # typer prints its formatted help itself and returns what is left
+            if text.strip():
+                typer.echo(text, err=True)
+            sys.exit(EXIT_INPUT)
+        where = f"{ctx.command_path}: " if ctx is not None else ""
+        hint = f" (see {ctx.command_path} --help)" if ctx is not None else ""
+        typer.echo(f"error: {where}{' '.join(exc.format_message().split())}{hint}", err=True)
+        sys.exit(getattr(exc, "exit_code", EXIT_INPUT))
+    except typer.Abort:
+        typer.echo("aborted", err=True)
+        sys.exit(1)
+    sys.exit(code if isinstance(code, int) else 0)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -32,6 +32,9 @@ axial specific force ``(thrust + axial aerodynamic force) / mass`` for the
 second (under a parachute, the drag over the mass). ``acceleration="auto"``
 takes the first when the log's mapping derived the acceleration and the
 second otherwise.
+
+Time offset. ``time_offset_s`` must be finite and at most
+:data:`MAX_TIME_OFFSET_S` (a day) either way (:func:`check_time_offset`).
 """
 
 from __future__ import annotations
@@ -49,6 +52,7 @@ from gncsim.errors import GncsimInputError
 
 __all__ = [
     "QUANTITIES",
+    "MAX_TIME_OFFSET_S",
     "QuantityComparison",
     "ComparisonResult",
     "compare_flight",
@@ -56,7 +60,29 @@ __all__ = [
     "measured_landing",
     "plot_comparison",
     "simulated_acceleration",
+    "check_time_offset",
 ]
+
+#: Largest time offset between a log's zero and ignition, either way (one day).
+MAX_TIME_OFFSET_S = 86400.0
+
+
+def check_time_offset(time_offset_s, option: str = "--time-offset") -> float:
+    """``time_offset_s`` as a float, refused unless finite and within ±:data:`MAX_TIME_OFFSET_S`.
+
+    Raises
+    ------
+    GncsimInputError
+        For NaN, an infinity, a non-number or an offset of more than a day.
+    """
+    try:
+        off = float(time_offset_s)
+    except (TypeError, ValueError):
+        off = math.nan
+    if not (math.isfinite(off) and abs(off) <= MAX_TIME_OFFSET_S):
+        raise GncsimInputError(f"the time offset must be a finite number of seconds from {-MAX_TIME_OFFSET_S:g} to "
+                               f"{MAX_TIME_OFFSET_S:g} (a day either way), got {time_offset_s!r}", field=option)
+    return off
 
 #: (key, label, unit) of the compared quantities, in the order of the table.
 QUANTITIES = (
@@ -320,7 +346,7 @@ def compare_flight(
     log, summary, rocket = _unpack(flight)
     _check_log(log)
     kind = _acceleration_kind(measured, acceleration)
-    off = float(time_offset_s)
+    off = check_time_offset(time_offset_s, "time_offset_s")
     t = np.asarray(log["time_s"], dtype=float)
     h = np.asarray(log["altitude_agl_m"], dtype=float)
     vz = np.asarray(log["vz_up_mps"], dtype=float)
@@ -486,8 +512,8 @@ def plot_comparison(
     path = Path(path)
     if path.is_dir():
         path = path / "comparison.png"
+    off = check_time_offset(time_offset_s, "time_offset_s")
     path.parent.mkdir(parents=True, exist_ok=True)
-    off = float(time_offset_s)
     t = log["time_s"]
 
     fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)

@@ -17,12 +17,14 @@ import numpy as np
 
 from ..analysis.statistics import summarize
 from ..errors import GncsimInputError
+from ..outputs import StagedFolder, atomic_file, check_output_folder
 from .batch import OUTCOME_KEYS, fly_logged
+from .options import check_dask_address, check_samples, check_seed, check_workers
 from .requirements import check_requirements, parse_requirement
-from .runner import design, run_montecarlo
+from .runner import design, probe_dask_scheduler, run_montecarlo
 from .store import ResultStore
 from .study import load_study
-from .sweep import parse_sweep_param, run_sweep
+from .sweep import check_grid, parse_sweep_param, run_sweep
 
 __all__ = ["montecarlo_command", "sweep_command", "montecarlo_outputs", "TRAJECTORY_SUBSET"]
 
@@ -60,22 +62,23 @@ def montecarlo_outputs(run, *, plots: bool = True) -> dict:
                "sampling": run.study.sampling, "interrupted": run.interrupted, "directory": str(run.directory),
                "parameters": run.study.names, **summary}
     summary = _clean(summary)
-    store = ResultStore.open(run.directory)
+    store = ResultStore.open(run.directory, check=False)
     store.write_json("summary.json", summary)
     if plots:
         from ..analysis.dispersion_plots import plot_apogee_histogram, plot_landing, plot_trajectories
 
         ok = cols["status"] == "ok"
-        plot_landing(cols["landing_east_m"][ok], cols["landing_north_m"][ok], summary["landing_ellipses"],
-                     run.directory / "landing_dispersion.png", title=f"{run.study.loaded.config.name}: landing "
-                     f"dispersion ({int(ok.sum())} samples)")
-        plot_apogee_histogram(cols["apogee_m"][ok], run.directory / "apogee_histogram.png",
-                              title=f"{run.study.loaded.config.name}: apogee")
+        with atomic_file(run.directory / "landing_dispersion.png") as png:
+            plot_landing(cols["landing_east_m"][ok], cols["landing_north_m"][ok], summary["landing_ellipses"],
+                         png, title=f"{run.study.loaded.config.name}: landing dispersion ({int(ok.sum())} samples)")
+        with atomic_file(run.directory / "apogee_histogram.png") as png:
+            plot_apogee_histogram(cols["apogee_m"][ok], png, title=f"{run.study.loaded.config.name}: apogee")
         subset = cols["sample"][ok][:TRAJECTORY_SUBSET]
         if subset.size:
             values, seeds = design(run.study, run.n, run.seed)
             logs = fly_logged(run.study, subset, values[subset], seeds[subset])
-            plot_trajectories(logs, run.directory / "trajectories.png", title=run.study.loaded.config.name)
+            with atomic_file(run.directory / "trajectories.png") as png:
+                plot_trajectories(logs, png, title=run.study.loaded.config.name)
     return summary
 
 
@@ -123,15 +126,22 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
     from rich.console import Console
 
     requirements = [parse_requirement(r) for r in require]  # malformed → exit 2 before any flight
-    if workers is not None and workers < 1:
-        raise GncsimInputError(f"--workers must be at least 1, got {workers}", field="--workers")
+    n = check_samples(n) if n is not None else None  # every option is checked before any file is read
+    seed = check_seed(seed) if seed is not None else None
+    workers = check_workers(workers) if workers is not None else None
+    if dask is not None:
+        check_dask_address(dask)
+    if out is not None and resume is None:
+        check_output_folder(out, "--out")
+    if dask is not None:
+        probe_dask_scheduler(dask)  # a refused connection is reported before any file is read
     study = load_study(file)
     if progress is None:
         progress = sys.stderr.isatty()
     run = run_montecarlo(study, n, seed=seed, out=out, workers=workers, dask=dask, resume=resume, progress=progress)
     err = Console(stderr=True)
     if run.table is None:
-        err.print(f"interrupted before any sample finished; resume with --resume {run.directory}")
+        err.print("interrupted before any sample finished; nothing was saved")
         return 130
     summary = montecarlo_outputs(run, plots=plots)
     results = check_requirements(requirements, summary)
@@ -165,13 +175,13 @@ def sweep_command(file: str | Path, params, *, json_output: bool = False, out: s
     from rich.table import Table
 
     axes = [parse_sweep_param(p) for p in params]
+    check_grid(axes)
+    workers = check_workers(workers) if workers is not None else None
     if progress is None:
         progress = sys.stderr.isatty()
-    result = run_sweep(file, axes, workers=workers, progress=progress)
     out = Path(out) if out is not None else Path(f"sweep-{Path(file).stem}")
-    out.mkdir(parents=True, exist_ok=True)
-    pq.write_table(result.table, out / "sweep.parquet")
-    pacsv.write_csv(result.table, out / "sweep.csv")
+    folder = StagedFolder(out, "--out")  # refused before any flight
+    result = run_sweep(file, axes, workers=workers, progress=progress)
     shown = ("apogee_m", "max_speed_mps", "rail_exit_speed_mps", "landing_east_m", "landing_north_m",
              "landing_radius_m")
     points = []
@@ -185,10 +195,13 @@ def sweep_command(file: str | Path, params, *, json_output: bool = False, out: s
                                      for a in result.axes], "n": len(points),
                       "n_failed": sum(p["status"] != "ok" for p in points), "points": points,
                       "directory": str(out)})
-    (out / "sweep.json").write_text(json.dumps(payload, indent=2))
     from ..analysis.dispersion_plots import plot_sweep
 
-    plot_sweep(result, out / "sweep.png")
+    with folder as stage:  # all four files appear together, or none
+        pq.write_table(result.table, stage / "sweep.parquet")
+        pacsv.write_csv(result.table, stage / "sweep.csv")
+        (stage / "sweep.json").write_text(json.dumps(payload, indent=2))
+        plot_sweep(result, stage / "sweep.png")
     if json_output:
         sys.stdout.write(json.dumps(payload) + "\n")
     else:

@@ -16,6 +16,13 @@ Each finished batch is written to the run directory at once
 (:class:`~gncsim.dispersion.store.ResultStore`). A worker that dies is
 replaced and its batches run again (a batch that keeps killing workers is
 recorded as failed); Ctrl-C stops the run, keeping every finished batch.
+
+A local worker process checks every :data:`PARENT_CHECK_INTERVAL_S` seconds
+that the process that started it is alive, and exits if it is not, so that
+killing the driver (``kill -9``) leaves no idle workers behind. The options
+are checked before any work (:mod:`.options`), and a Dask scheduler that
+cannot be reached is reported at once with the reason (connection refused,
+unknown host, no answer within :data:`CONNECT_TIMEOUT_S` seconds).
 """
 
 from __future__ import annotations
@@ -24,6 +31,8 @@ import math
 import multiprocessing as mp
 import os
 import signal
+import socket
+import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -34,13 +43,19 @@ import numpy as np
 
 from ..errors import GncsimInputError
 from .batch import OUTCOME_KEYS, evaluate_batch
+from .options import check_dask_address, check_samples, check_seed, check_workers, usable_cores
 from .sampling import random_seed, sample_values, turbulence_seeds, unit_design
 from .store import ResultStore
 
-__all__ = ["MonteCarloRun", "design", "run_montecarlo", "run_batches", "default_workers", "failed_columns"]
+__all__ = ["MonteCarloRun", "design", "run_montecarlo", "run_batches", "default_workers", "failed_columns",
+           "connect_dask", "probe_dask_scheduler"]
 
 #: Times a batch is retried after the worker running it died.
 MAX_BATCH_ATTEMPTS = 3
+#: Seconds between two checks, in a local worker process, that its parent is still alive.
+PARENT_CHECK_INTERVAL_S = 0.5
+#: Seconds to wait for a Dask scheduler to accept a connection.
+CONNECT_TIMEOUT_S = 10.0
 
 
 @dataclass
@@ -87,10 +102,7 @@ class MonteCarloRun:
 
 def default_workers() -> int:
     """Number of usable cores."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - not Linux
-        return max(1, os.cpu_count() or 1)
+    return usable_cores()
 
 
 def design(study, n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -120,9 +132,19 @@ def failed_columns(study, indices, values, seeds, reason: str) -> dict:
 _WORKER_STUDY = None
 
 
-def _init_worker(study):
+def _exit_when_orphaned(parent_pid: int, interval_s: float) -> None:
+    """Exit this process as soon as its parent is no longer ``parent_pid`` (the parent died)."""
+    while True:
+        if os.getppid() != parent_pid:
+            os._exit(1)  # no clean-up: the queues to the dead parent are gone
+        time.sleep(interval_s)
+
+
+def _init_worker(study, parent_pid: int):
     global _WORKER_STUDY
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
+    threading.Thread(target=_exit_when_orphaned, args=(parent_pid, PARENT_CHECK_INTERVAL_S), daemon=True,
+                     name="gncsim-parent-check").start()
     _WORKER_STUDY = study
 
 
@@ -150,7 +172,7 @@ def _processes(study, batches, task, workers):
     attempts = {b: 0 for b in pending}
     while pending:
         ex = ProcessPoolExecutor(max_workers=min(workers, len(pending)), mp_context=ctx, initializer=_init_worker,
-                                 initargs=(study,))
+                                 initargs=(study, os.getpid()))
         broken = False
         try:
             futures = {ex.submit(_pool_task, task, *pending[b]): b for b in pending}
@@ -186,15 +208,13 @@ def _dask(study, batches, task, address, workers):
     import logging
 
     cluster = None
-    if address == "local":
+    checked = check_dask_address(address)
+    if checked.is_local:
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                                silence_logs=logging.ERROR)
         client = Client(cluster)
     else:
-        try:
-            client = Client(address, timeout="20s")
-        except (OSError, TimeoutError) as exc:
-            raise GncsimInputError(f"cannot reach the Dask scheduler at {address}: {exc}") from None
+        client = connect_dask(checked.address)
     futures = {}
     try:
         remote_study = client.scatter(study, broadcast=True)
@@ -216,6 +236,58 @@ def _dask(study, batches, task, address, workers):
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _unreachable(address: str, reason: str) -> GncsimInputError:
+    return GncsimInputError(f"cannot reach the Dask scheduler at {address}: {reason}", field="--dask")
+
+
+def probe_dask_scheduler(address: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
+    """Open and close a plain TCP connection to a scheduler address (nothing for ``local`` and ``ucx``).
+
+    This reports a refused connection or an unknown host at once, where the Dask client would
+    retry until its timeout.
+
+    Raises
+    ------
+    GncsimInputError
+        Connection refused, unknown host, or no answer within ``timeout_s``.
+    """
+    checked = check_dask_address(address)
+    if checked.scheme not in ("local", "ucx"):
+        try:
+            with socket.create_connection((checked.host, checked.port), timeout=timeout_s):
+                pass
+        except ConnectionRefusedError:
+            raise _unreachable(checked.address, f"connection refused: no scheduler listens on port {checked.port} "
+                                                f"of {checked.host}") from None
+        except socket.gaierror:
+            raise _unreachable(checked.address, f"unknown host {checked.host!r}") from None
+        except (socket.timeout, TimeoutError):
+            raise _unreachable(checked.address, f"no answer within {timeout_s:g} s") from None
+        except OSError as exc:
+            raise _unreachable(checked.address, exc.strerror or type(exc).__name__) from None
+
+
+def connect_dask(address: str, timeout_s: float = CONNECT_TIMEOUT_S):
+    """A ``dask.distributed.Client`` of the scheduler at ``address``, or an error that says why not.
+
+    Raises
+    ------
+    GncsimInputError
+        Connection refused, unknown host, no answer within ``timeout_s`` (:func:`probe_dask_scheduler`),
+        or a server that is not a Dask scheduler.
+    """
+    from dask.distributed import Client
+
+    checked = check_dask_address(address)
+    probe_dask_scheduler(checked.address, timeout_s)
+    try:
+        return Client(checked.address, timeout=f"{timeout_s:g}s")
+    except Exception as exc:  # noqa: BLE001 - whatever the handshake raises, the scheduler is unusable
+        reason = f"no Dask scheduler answered within {timeout_s:g} s" if isinstance(exc, TimeoutError) else \
+            f"not a Dask scheduler, or it refused the client ({type(exc).__name__})"
+        raise _unreachable(checked.address, reason) from None
 
 
 def run_batches(study, indices, values, seeds, *, workers: int | None = None, dask: str | None = None,
@@ -245,7 +317,7 @@ def run_batches(study, indices, values, seeds, *, workers: int | None = None, da
     n = len(indices)
     if n == 0:
         return
-    workers = workers or default_workers()
+    workers = check_workers(workers) if workers is not None else default_workers()
     if batch_size is None:
         batch_size = max(1, min(25, math.ceil(n / (4 * workers))))
     batches = {}
@@ -306,6 +378,10 @@ def run_montecarlo(study, n: int | None = None, *, seed: int | None = None, out:
         Also when interrupted by Ctrl-C (``interrupted`` is then True).
     """
     t0 = time.perf_counter()
+    if workers is not None:
+        check_workers(workers)
+    if dask:
+        check_dask_address(dask)
     if resume is not None:
         if out is not None and Path(out).resolve() != Path(resume).resolve():
             raise GncsimInputError("--out and --resume name different directories; --resume continues in place")
@@ -314,19 +390,17 @@ def run_montecarlo(study, n: int | None = None, *, seed: int | None = None, out:
         if m.get("fingerprint") != study.fingerprint():
             raise GncsimInputError(f"{resume} was run with another rocket or other dispersions "
                                    f"(fingerprint {m.get('fingerprint')} ≠ {study.fingerprint()})")
-        for key, value in (("n", n), ("seed", seed)):
-            if value is not None and value != m[key]:
+        for key, value, check in (("n", n, check_samples), ("seed", seed, check_seed)):
+            if value is not None and check(value) != m[key]:
                 raise GncsimInputError(f"{resume} was run with {key} = {m[key]}, not {value}")
         n, seed = int(m["n"]), int(m["seed"])
     else:
+        option = "--n" if n is not None else "samples"
         n = n if n is not None else study.samples
         if n is None:
             raise GncsimInputError("give the number of samples (--n N, or samples: in the Monte Carlo file)")
-        if n < 1:
-            raise GncsimInputError(f"the number of samples must be at least 1, got {n}", field="--n")
-        seed = seed if seed is not None else (study.seed if study.seed is not None else random_seed())
-        if seed < 0:
-            raise GncsimInputError(f"the seed must be non-negative, got {seed}", field="--seed")
+        n = check_samples(n, option)
+        seed = check_seed(seed if seed is not None else (study.seed if study.seed is not None else random_seed()))
         out = Path(out) if out is not None else Path(f"montecarlo-{Path(study.source).stem}")
         manifest = {"source": str(Path(study.source).resolve()), "rocket": str(study.loaded.path.resolve()),
                     "n": int(n), "seed": int(seed), "sampling": study.sampling, "fingerprint": study.fingerprint(),

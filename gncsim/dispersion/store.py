@@ -12,12 +12,19 @@ A batch is on disk as soon as it finishes, and a part file is either whole
 or absent, so Ctrl-C or a killed worker loses no finished sample.
 :meth:`ResultStore.completed` lists the samples already done, which is how
 ``--resume`` skips them.
+
+A new run writes nothing until its first batch finishes: a run that fails
+before (a Dask scheduler that cannot be reached, Ctrl-C during start-up)
+leaves no folder behind, and the same ``--out`` can be used again. On
+``--resume`` the manifest and every part file are read and checked before
+any sample is run; a damaged one is refused with a message that names it.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -26,10 +33,15 @@ import pyarrow.csv as pacsv
 import pyarrow.parquet as pq
 
 from ..errors import GncsimInputError
+from ..outputs import check_output_folder
+from .options import MAX_SAMPLES, MAX_SEED
 
 __all__ = ["ResultStore", "columns_to_table"]
 
 FORMAT = "gncsim-montecarlo-1"
+#: Largest manifest.json read (a real one is about 2 kB).
+MAX_MANIFEST_BYTES = 1_000_000
+_PART_NAME = re.compile(r"^part-(\d+)-\d+\.parquet$")
 
 
 def columns_to_table(columns: dict) -> pa.Table:
@@ -52,10 +64,14 @@ class ResultStore:
         Its manifest.
     """
 
-    def __init__(self, directory: Path, manifest: dict):
+    def __init__(self, directory: Path, manifest: dict, *, written: bool = True):
         self.directory = Path(directory)
         self.manifest = manifest
-        self._part = len(list(self.parts_dir.glob("part-*.parquet"))) if self.parts_dir.is_dir() else 0
+        self._written = written
+        self._part = max((int(m.group(1)) for f in self._part_files() if (m := _PART_NAME.match(f.name))), default=0)
+
+    def _part_files(self) -> list[Path]:
+        return sorted(self.parts_dir.glob("part-*.parquet")) if self.parts_dir.is_dir() else []
 
     @property
     def parts_dir(self) -> Path:
@@ -64,32 +80,91 @@ class ResultStore:
 
     @classmethod
     def create(cls, directory: str | Path, manifest: dict) -> "ResultStore":
-        """Start a new run in ``directory`` (refused if it already holds one)."""
-        directory = Path(directory)
+        """A new run in ``directory``; nothing is written before the first :meth:`write_part`.
+
+        Raises
+        ------
+        GncsimInputError
+            If ``directory`` cannot be written (:func:`~gncsim.outputs.check_output_folder`), or already
+            holds a run or part files.
+        """
+        directory = check_output_folder(directory, "--out")
         if (directory / "manifest.json").exists():
             raise GncsimInputError(f"{directory} already holds a Monte Carlo run: continue it with --resume {directory}, "
-                                   "or choose another --out")
-        (directory / "parts").mkdir(parents=True, exist_ok=True)
-        manifest = dict(manifest, format=FORMAT)
-        _atomic_write(directory / "manifest.json", json.dumps(manifest, indent=2, default=str).encode())
-        return cls(directory, manifest)
+                                   "or choose another --out", field="--out")
+        store = cls(directory, dict(manifest, format=FORMAT), written=False)
+        if store._part_files():
+            raise GncsimInputError(f"{directory} holds Monte Carlo part files but no manifest.json: choose another --out",
+                                   field="--out")
+        return store
 
     @classmethod
-    def open(cls, directory: str | Path) -> "ResultStore":
-        """Open an existing run directory (for ``--resume``)."""
+    def open(cls, directory: str | Path, *, check: bool = True) -> "ResultStore":
+        """Open an existing run directory (for ``--resume``).
+
+        Parameters
+        ----------
+        directory : str or Path
+        check : bool
+            Read and check the manifest and every part file, and that the folder can be written.
+
+        Raises
+        ------
+        GncsimInputError
+            For a folder that is not a run, a damaged manifest or part file, or a folder that cannot be written.
+        """
         directory = Path(directory)
         path = directory / "manifest.json"
+        if not directory.is_dir():
+            raise GncsimInputError(f"{directory} is not a folder", field="--resume")
         if not path.is_file():
-            raise GncsimInputError(f"{directory} is not a Monte Carlo run directory (no manifest.json)")
-        manifest = json.loads(path.read_text())
-        if manifest.get("format") != FORMAT:
-            raise GncsimInputError(f"{path}: unknown run format {manifest.get('format')!r}", file=path)
-        (directory / "parts").mkdir(exist_ok=True)
-        return cls(directory, manifest)
+            raise GncsimInputError(f"{directory} is not a Monte Carlo run directory (no manifest.json)", field="--resume")
+        manifest = _read_manifest(path)
+        if check:
+            check_output_folder(directory, "--resume")
+        store = cls(directory, manifest)
+        if check:
+            store.check_parts()
+        store.parts_dir.mkdir(exist_ok=True)
+        return store
+
+    def check_parts(self) -> None:
+        """Read every part file and check its samples (``--resume`` refuses a damaged one).
+
+        Raises
+        ------
+        GncsimInputError
+            Naming the first part file that is not readable Parquet or lacks the columns of a run, or whose
+            sample indices lie outside ``[0, n)``.
+        """
+        n = int(self.manifest["n"])
+        needed = ["sample", "status", *self.manifest["parameters"]]
+        for f in self._part_files():
+            fix = "delete it and resume again to run its samples again"
+            try:
+                table = pq.read_table(f)
+            except Exception:  # noqa: BLE001 - arrow raises many types for a damaged file
+                raise GncsimInputError(f"damaged part file: not readable as Parquet; {fix}", file=f) from None
+            missing = [c for c in needed if c not in table.column_names]
+            if missing:
+                raise GncsimInputError(f"damaged part file: no column {missing[0]!r}; {fix}", file=f)
+            samples = table.column("sample")
+            if not pa.types.is_integer(samples.type) or samples.null_count:
+                raise GncsimInputError(f"damaged part file: the sample column is not whole numbers; {fix}", file=f)
+            values = samples.to_numpy()
+            if values.size and (values.min() < 0 or values.max() >= n):
+                raise GncsimInputError(f"damaged part file: sample indices outside 0..{n - 1}; {fix}", file=f)
+
+    def _write_manifest(self) -> None:
+        if not self._written:
+            self.parts_dir.mkdir(parents=True, exist_ok=True)
+            _atomic_write(self.directory / "manifest.json", json.dumps(self.manifest, indent=2, default=str).encode())
+            self._written = True
 
     def write_part(self, columns: dict) -> Path:
-        """Write one finished batch (atomically)."""
+        """Write one finished batch (atomically); the first one also writes the manifest."""
         table = columns_to_table(columns)
+        self._write_manifest()
         self._part += 1
         first = int(np.min(columns["sample"])) if len(columns["sample"]) else 0
         path = self.parts_dir / f"part-{self._part:06d}-{first:08d}.parquet"
@@ -100,7 +175,7 @@ class ResultStore:
 
     def table(self) -> pa.Table | None:
         """Every finished sample, sorted by index (a sample found twice is kept once)."""
-        files = sorted(self.parts_dir.glob("part-*.parquet"))
+        files = self._part_files()
         if not files:
             return None
         table = pa.concat_tables([pq.read_table(f) for f in files], promote_options="default")
@@ -111,7 +186,7 @@ class ResultStore:
 
     def completed(self) -> np.ndarray:
         """Indices of the finished samples."""
-        files = sorted(self.parts_dir.glob("part-*.parquet"))
+        files = self._part_files()
         if not files:
             return np.zeros(0, dtype=np.int64)
         return np.unique(np.concatenate([pq.read_table(f, columns=["sample"]).column("sample").to_numpy()
@@ -139,6 +214,38 @@ def _json_default(o):
     if isinstance(o, np.ndarray):
         return o.tolist()
     return str(o)
+
+
+def _read_manifest(path: Path) -> dict:
+    """The manifest of a run folder, checked; a damaged one is refused with its line."""
+    fix = "this folder cannot be resumed; start a new run with another --out"
+    if path.stat().st_size > MAX_MANIFEST_BYTES:
+        raise GncsimInputError(f"damaged manifest: larger than {MAX_MANIFEST_BYTES:,} bytes; {fix}", file=path)
+    try:
+        manifest = json.loads(path.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError:
+        raise GncsimInputError(f"damaged manifest: not UTF-8 text; {fix}", file=path) from None
+    except json.JSONDecodeError as exc:
+        raise GncsimInputError(f"damaged manifest: not valid JSON ({exc.msg}); {fix}", file=path,
+                               line=exc.lineno) from None
+    except RecursionError:
+        raise GncsimInputError(f"damaged manifest: nested too deeply; {fix}", file=path) from None
+    if not isinstance(manifest, dict):
+        raise GncsimInputError(f"damaged manifest: not a JSON object; {fix}", file=path)
+    if manifest.get("format") != FORMAT:
+        raise GncsimInputError(f"unknown run format {str(manifest.get('format'))[:40]!r} (expected {FORMAT!r}); {fix}",
+                               file=path, field="format")
+    for key, low, high in (("n", 1, MAX_SAMPLES), ("seed", 0, MAX_SEED)):
+        v = manifest.get(key)
+        if isinstance(v, bool) or not isinstance(v, int) or not low <= v <= high:
+            raise GncsimInputError(f"damaged manifest: {key} must be a whole number from {low} to {high:,}; {fix}",
+                                   file=path, field=key)
+    if not isinstance(manifest.get("fingerprint"), str):
+        raise GncsimInputError(f"damaged manifest: no fingerprint; {fix}", file=path, field="fingerprint")
+    params = manifest.get("parameters")
+    if not isinstance(params, dict) or not all(isinstance(k, str) for k in params):
+        raise GncsimInputError(f"damaged manifest: parameters must be an object; {fix}", file=path, field="parameters")
+    return manifest
 
 
 def _atomic_write(path: Path, data: bytes) -> None:

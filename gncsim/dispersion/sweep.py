@@ -6,11 +6,17 @@ applied, and every point uses the nominal turbulence seed, so outcomes change
 only with the swept parameters). Parameters are the short names of
 :mod:`.parameters` or rocket-file paths, with the same checks as Monte Carlo
 dispersions; the points run as batches through :func:`.runner.run_batches`.
+
+``COUNT`` is a whole number from 1 to :data:`~.options.MAX_SWEEP_COUNT`
+(10,000) and the grid holds at most :data:`~.options.MAX_SWEEP_POINTS`
+(100,000) points; ``START`` and ``STOP`` are finite. Both are checked before
+any file is read.
 """
 
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,14 +26,15 @@ import numpy as np
 from ..errors import GncsimInputError
 from ..textfile import NUMBER_PATTERN
 from .distributions import Fixed
+from .options import MAX_SWEEP_COUNT, MAX_SWEEP_POINTS
 from .runner import run_batches
 from .store import columns_to_table
 from .study import Study, load_study, make_study
 
-__all__ = ["SweepAxis", "SweepResult", "parse_sweep_param", "run_sweep"]
+__all__ = ["SweepAxis", "SweepResult", "parse_sweep_param", "check_grid", "run_sweep"]
 
 _NUM = NUMBER_PATTERN
-_RE = re.compile(rf"^\s*([^=\s]+)\s*=\s*({_NUM})\s*:\s*({_NUM})\s*:\s*(\d+)\s*$")
+_RE = re.compile(rf"^\s*([^=\s]+)\s*=\s*({_NUM})\s*:\s*({_NUM})\s*:\s*({_NUM})\s*$")
 
 
 @dataclass(frozen=True)
@@ -52,12 +59,25 @@ def parse_sweep_param(text: str) -> SweepAxis:
         raise GncsimInputError(f"malformed sweep parameter {text!r}: write PATH=START:STOP:COUNT, "
                                "e.g. environment.rail.elevation_deg=80:90:6", field="--param")
     name, a, b, c = m.groups()
+    if not re.fullmatch(r"\+?\d+", c) or not 1 <= int(c) <= MAX_SWEEP_COUNT:
+        raise GncsimInputError(f"sweep parameter {text!r}: COUNT must be a whole number from 1 to "
+                               f"{MAX_SWEEP_COUNT:,}", field="--param")
     count = int(c)
-    if count < 1:
-        raise GncsimInputError(f"sweep parameter {text!r}: COUNT must be at least 1", field="--param")
+    if not (math.isfinite(float(a)) and math.isfinite(float(b))):
+        raise GncsimInputError(f"sweep parameter {text!r}: START and STOP must be finite numbers", field="--param")
     if count > 1 and float(a) == float(b):
         raise GncsimInputError(f"sweep parameter {text!r}: START equals STOP with COUNT > 1", field="--param")
     return SweepAxis(name, float(a), float(b), count)
+
+
+def check_grid(axes: list[SweepAxis]) -> None:
+    """Refuse more than two axes, or a grid of more than :data:`~.options.MAX_SWEEP_POINTS` points."""
+    if not 1 <= len(axes) <= 2:
+        raise GncsimInputError(f"a sweep takes one or two --param, got {len(axes)}", field="--param")
+    points = math.prod(a.count for a in axes)
+    if points > MAX_SWEEP_POINTS:
+        raise GncsimInputError(f"the grid has {points:,} points: a sweep takes at most {MAX_SWEEP_POINTS:,}",
+                               field="--param")
 
 
 @dataclass
@@ -96,8 +116,7 @@ def run_sweep(source: str | Path | Study, axes: list[SweepAxis], *, workers: int
     GncsimInputError
         For a bad file, an unknown parameter, a grid value the parameter cannot take, or more than two axes.
     """
-    if not 1 <= len(axes) <= 2:
-        raise GncsimInputError(f"a sweep takes one or two --param, got {len(axes)}", field="--param")
+    check_grid(axes)
     base = source if isinstance(source, Study) else load_study(source)
     study = make_study(base.loaded, {a.name: Fixed(float(a.start)) for a in axes}, model=base.model,
                        source=base.source, prefix=("--param",))
