@@ -235,6 +235,8 @@ class StagedFolder:
                 self._commit()
         finally:
             shutil.rmtree(self.stage, ignore_errors=True)
+        if isinstance(exc, OSError):  # a full disk, a quota: one line, like every output error
+            raise _fail(self.option, f"cannot write folder {self.path}: {_reason(exc)}") from None
         return False
 
     def _commit(self) -> None:
@@ -279,8 +281,8 @@ def atomic_file(path: str | Path, option: str | None = None):
         raise _fail(option, f"cannot write file {path}: {_reason(exc)}") from None
     tmp = Path(tmp)
     try:
-        yield tmp
         try:
+            yield tmp
             os.replace(tmp, path)
         except OSError as exc:
             raise _fail(option, f"cannot write file {path}: {_reason(exc)}") from None

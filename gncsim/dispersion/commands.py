@@ -131,8 +131,8 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
     workers = check_workers(workers) if workers is not None else None
     if dask is not None:
         check_dask_address(dask)
-    if out is not None and resume is None:
-        check_output_folder(out, "--out")
+    if resume is None:
+        check_output_folder(out if out is not None else Path(f"montecarlo-{Path(file).stem}"), "--out")
     if dask is not None:
         probe_dask_scheduler(dask)  # a refused connection is reported before any file is read
     study = load_study(file)

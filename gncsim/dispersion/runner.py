@@ -282,12 +282,26 @@ def connect_dask(address: str, timeout_s: float = CONNECT_TIMEOUT_S):
 
     checked = check_dask_address(address)
     probe_dask_scheduler(checked.address, timeout_s)
-    try:
-        return Client(checked.address, timeout=f"{timeout_s:g}s")
-    except Exception as exc:  # noqa: BLE001 - whatever the handshake raises, the scheduler is unusable
-        reason = f"no Dask scheduler answered within {timeout_s:g} s" if isinstance(exc, TimeoutError) else \
-            f"not a Dask scheduler, or it refused the client ({type(exc).__name__})"
-        raise _unreachable(checked.address, reason) from None
+    # The client's own timeout does not bound its handshake: a server that accepts the connection and
+    # never answers would hold it for ever. Build it in a daemon thread and stop waiting after timeout_s.
+    box: dict = {}
+
+    def build():
+        try:
+            box["client"] = Client(checked.address, timeout=f"{timeout_s:g}s")
+        except Exception as exc:  # noqa: BLE001 - reported below
+            box["error"] = exc
+
+    thread = threading.Thread(target=build, daemon=True, name="gncsim-dask-connect")
+    thread.start()
+    thread.join(timeout_s + 1.0)
+    if "client" in box:
+        return box["client"]
+    if thread.is_alive() or isinstance(box.get("error"), TimeoutError):
+        raise _unreachable(checked.address, f"no Dask scheduler answered within {timeout_s:g} s "
+                                            "(something else may listen on that port)")
+    raise _unreachable(checked.address, f"not a Dask scheduler, or it refused the client "
+                                        f"({type(box['error']).__name__})")
 
 
 def run_batches(study, indices, values, seeds, *, workers: int | None = None, dask: str | None = None,
