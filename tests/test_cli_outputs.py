@@ -28,6 +28,7 @@ COMMANDS = {
     "compare": (["compare", str(BELLA), "--log", str(BELLA_LOG), "--preset", "bella_lui_2020"], ("--out", "-o"),
                 "folder"),
     "montecarlo": (["montecarlo", str(MC), "--n", "2", "--workers", "1"], ("--out", "-o"), "folder"),
+    "montecarlo-resume": (["montecarlo", str(MC), "--workers", "1"], ("--resume",), "folder"),
     "sweep": (["sweep", str(CALISTO), "--param", "wind_speed=0:2:2", "--workers", "1"], ("--out", "-o"), "folder"),
     "datcom": (["datcom", str(CALISTO)], ("-o", "--output"), "file"),
 }
@@ -68,7 +69,7 @@ def test_unwritable_output_is_refused_before_any_work(command, option, kind, tmp
     assert snapshot(*watched) == before
 
 
-@pytest.mark.parametrize("command", sorted(c for c, (_, _, what) in COMMANDS.items() if what == "folder"))
+@pytest.mark.parametrize("command", ["fly", "compare", "montecarlo", "sweep"])
 def test_the_default_output_in_an_unwritable_working_directory_is_refused(command, tmp_path, monkeypatch, capsys,
                                                                           no_work):
     """With no output option, the default folder (flights/..., montecarlo-..., sweep-...) is checked the same."""

@@ -133,6 +133,8 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
         check_dask_address(dask)
     if resume is None:
         check_output_folder(out if out is not None else Path(f"montecarlo-{Path(file).stem}"), "--out")
+    else:
+        ResultStore.check_folder(resume)
     if dask is not None:
         probe_dask_scheduler(dask)  # a refused connection is reported before any file is read
     study = load_study(file)

@@ -47,7 +47,7 @@ MAX_SWEEP_POINTS = 100_000
 #: Dask communication schemes a scheduler address may name.
 DASK_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
 
-_WHOLE = re.compile(r"^\s*[-+]?\d+\s*$")
+_WHOLE = re.compile(r"^\s*[-+]?[0-9]+\s*$")
 
 
 def usable_cores() -> int:

@@ -114,19 +114,35 @@ class ResultStore:
             For a folder that is not a run, a damaged manifest or part file, or a folder that cannot be written.
         """
         directory = Path(directory)
-        path = directory / "manifest.json"
-        if not directory.is_dir():
-            raise GncsimInputError(f"{directory} is not a folder", field="--resume")
-        if not path.is_file():
-            raise GncsimInputError(f"{directory} is not a Monte Carlo run directory (no manifest.json)", field="--resume")
-        manifest = _read_manifest(path)
         if check:
-            check_output_folder(directory, "--resume")
+            cls.check_folder(directory)
+        manifest = _read_manifest(directory / "manifest.json")
         store = cls(directory, manifest)
         if check:
             store.check_parts()
         store.parts_dir.mkdir(exist_ok=True)
         return store
+
+    @staticmethod
+    def check_folder(directory: str | Path) -> Path:
+        """Refuse a ``--resume`` folder that is not a writable run folder (the parts are not read).
+
+        Raises
+        ------
+        GncsimInputError
+            If ``directory`` is not a folder, has no ``manifest.json``, or cannot be written.
+        """
+        directory = Path(directory)
+        try:
+            is_dir = directory.is_dir()
+        except OSError:
+            is_dir = False
+        if not is_dir:
+            raise GncsimInputError(f"{directory} is not a folder", field="--resume")
+        if not (directory / "manifest.json").is_file():
+            raise GncsimInputError(f"{directory} is not a Monte Carlo run directory (no manifest.json)", field="--resume")
+        check_output_folder(directory, "--resume")
+        return directory
 
     def check_parts(self) -> None:
         """Read every part file and check its samples (``--resume`` refuses a damaged one).

@@ -59,7 +59,7 @@ def parse_sweep_param(text: str) -> SweepAxis:
         raise GncsimInputError(f"malformed sweep parameter {text!r}: write PATH=START:STOP:COUNT, "
                                "e.g. environment.rail.elevation_deg=80:90:6", field="--param")
     name, a, b, c = m.groups()
-    if not re.fullmatch(r"\+?\d+", c) or not 1 <= int(c) <= MAX_SWEEP_COUNT:
+    if not re.fullmatch(r"\+?[0-9]+", c) or not 1 <= int(c) <= MAX_SWEEP_COUNT:
         raise GncsimInputError(f"sweep parameter {text!r}: COUNT must be a whole number from 1 to "
                                f"{MAX_SWEEP_COUNT:,}", field="--param")
     count = int(c)

@@ -178,3 +178,18 @@ def test_plot_writes_png(tmp_path):
     assert p.is_file() and p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     q = plot_comparison(_sim_log(), _measured(vz=False), tmp_path, title="no speed")
     assert q == tmp_path / "comparison.png" and q.is_file()
+
+
+@pytest.mark.parametrize("offset", [float("nan"), float("inf"), -float("inf"), 86400.001, -1e9, "soon", None])
+def test_time_offsets_that_are_not_finite_or_beyond_a_day_are_refused(offset):
+    from gncsim.analysis.compare import check_time_offset
+
+    with pytest.raises(GncsimInputError, match="from -86400 to 86400"):
+        check_time_offset(offset)
+
+
+@pytest.mark.parametrize("offset", [0, -86400, 86400, 12.5, "3"])
+def test_time_offsets_within_a_day_pass(offset):
+    from gncsim.analysis.compare import check_time_offset
+
+    assert check_time_offset(offset) == float(offset)
