@@ -275,6 +275,51 @@ def sweep(
     raise typer.Exit(code)
 
 
+@app.command("import")
+def import_command(
+    design: Path = typer.Argument(..., help="OpenRocket design (.ork, plain XML or ZIP)."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Rocket file to write (default <design>.yaml "
+                                                                       "here); data files go beside it."),
+    simulation: Optional[int] = typer.Option(None, "--simulation", help="Stored simulation for launch conditions, "
+                                                                        "thrust and masses (1-based; default 1)."),
+    motor: Optional[Path] = typer.Option(None, "--motor", help="Thrust curve (.eng or CSV); default: the stored "
+                                                               "simulation's Thrust column."),
+    mass_from_simulation: bool = typer.Option(False, "--mass-from-simulation", help="Wet and dry mass properties "
+                                              "from the stored simulation's first and last data points."),
+    compare: bool = typer.Option(False, "--compare", help="Fly the imported rocket beside the stored OpenRocket "
+                                                          "simulation: table and plot."),
+    as_json: bool = typer.Option(False, "--json", help="Print what was written (and the comparison) as JSON."),
+) -> None:
+    """Import an OpenRocket design as a commented gncsim rocket file."""
+    from .errors import GncsimInputError
+
+    try:
+        from .openrocket.commands import run_import
+
+        code = run_import(design, output, simulation=simulation, motor=motor,
+                          mass_from_simulation=mass_from_simulation, compare=compare, as_json=as_json)
+    except GncsimInputError as exc:
+        _fail_input(exc)
+    raise typer.Exit(code)
+
+
+@app.command("export")
+def export_command(
+    rocket: Path = typer.Argument(..., help="Rocket file (YAML)."),
+    ork: Path = typer.Option(..., "--ork", help="OpenRocket design to write (.ork)."),
+) -> None:
+    """Write a rocket file as an OpenRocket design, to look at it in OpenRocket."""
+    from .errors import GncsimInputError
+
+    try:
+        from .openrocket.commands import run_export
+
+        code = run_export(rocket, ork)
+    except GncsimInputError as exc:
+        _fail_input(exc)
+    raise typer.Exit(code)
+
+
 @app.command()
 def schema() -> None:
     """Print the JSON Schema of the rocket file (for editor autocompletion)."""
