@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ..errors import GncsimInputError
 from .reader import OrkDocument, OrkElement
 
 __all__ = [

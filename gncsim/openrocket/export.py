@@ -246,13 +246,15 @@ def export_document(loaded, model) -> tuple[ET.Element, list[str]]:
     if env.wind.shear_exponent != 0 or env.wind.veer_deg != 0:
         notes.append("wind shear and veer have no OpenRocket equivalent; the reference speed is written as the average")
     fd = _sub(sim, "flightdata")
-    types = ["Time", "Thrust", "Mass", "CG location", "Longitudinal moment of inertia", "Rotational moment of inertia"]
+    types = ["Time", "Thrust", "Mass", "CG location", "Longitudinal moment of inertia", "Rotational moment of inertia",
+             "Gravitational acceleration"]
     branch = _sub(fd, "databranch", name="Sustainer", types=",".join(types))
     t, f = list(curve.time), list(curve.thrust)
-    wet_row = [ms.wet_mass, ms.wet_cg, (wet_i[1, 1] + wet_i[2, 2]) / 2, wet_i[0, 0]]
-    dry_row = [ms.dry_mass, ms.dry_cg, (dry_i[1, 1] + dry_i[2, 2]) / 2, dry_i[0, 0]]
+    g = env.gravity
+    wet_row = [ms.wet_mass, ms.wet_cg, (wet_i[1, 1] + wet_i[2, 2]) / 2, wet_i[0, 0], g]
+    dry_row = [ms.dry_mass, ms.dry_cg, (dry_i[1, 1] + dry_i[2, 2]) / 2, dry_i[0, 0], g]
     for k, (ti, fi) in enumerate(zip(t, f)):
-        row = [ti, fi] + (wet_row if k == 0 else [math.nan] * 4)
+        row = [ti, fi] + (wet_row if k == 0 else [math.nan] * 5)
         _sub(branch, "datapoint", ",".join(repr(float(v)) if math.isfinite(v) else "NaN" for v in row))
     end = t[-1] + 1.0
     _sub(branch, "datapoint", ",".join(repr(float(v)) if math.isfinite(v) else "NaN" for v in [end, math.nan] + dry_row))

@@ -25,7 +25,6 @@ mapping follows the schema of :mod:`gncsim.config.schema`:
 from __future__ import annotations
 
 import math
-import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -432,6 +431,11 @@ def _environment(design, sim, radius, motor_aft, warnings, dropped) -> dict:
     if speed > 0 and turb > 0:
         wind["turbulence"] = {"intensity": _r(turb), "seed": 1}
     env["wind"] = Commented(wind, wnote)
+    if sim is not None and sim.has("Gravitational acceleration"):
+        g = sim.column("Gravitational acceleration")
+        g = g[np.isfinite(g)]
+        if len(g) and g[0] > 0:
+            env["gravity"] = Commented(_r(float(g[0]), 8), "OpenRocket's gravity at the launch site (stored simulation)")
     return env
 
 
