@@ -492,8 +492,10 @@ def _radius_at(c: Component, frac: float) -> float:
         return 0.0
 
 
-def read_components(doc: OrkDocument) -> RocketDesign:
+def read_components(doc: OrkDocument, config_id: str | None = None) -> RocketDesign:
     """Read the component tree of ``doc`` and resolve every station and ``auto`` radius.
+
+    ``config_id`` selects the motor configuration (default: the file's default one).
 
     Raises
     ------
@@ -515,7 +517,8 @@ def read_components(doc: OrkDocument) -> RocketDesign:
     config = rocket.find("motorconfiguration[@default='true']")
     if config is None:
         config = rocket.find("motorconfiguration")
-    config_id = config.get("configid", "") if config is not None else ""
+    if config_id is None:
+        config_id = config.get("configid", "") if config is not None else ""
     stage_el = stages[0]
     design = RocketDesign((rocket.findtext("name") or "rocket").strip(), Component("stage", "", stage_el.line), [],
                           config_id, doc, comment=(rocket.findtext("comment") or "").strip(),

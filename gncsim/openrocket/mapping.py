@@ -120,7 +120,11 @@ def equivalent_trapezoid(c) -> dict:
     chord = np.clip(te - le, 0.0, None)
     area = float(chord.sum() * dy)
     xcp = float(((le + chord / 4) * chord).sum() * dy / area)
-    root = float(chord[0]) if c.kind == "freeformfinset" else c.values["rootchord"]
+    if c.kind == "freeformfinset":
+        on_root = [x for x, yv in c.fin_points if yv == 0.0]
+        root = max(on_root) - min(on_root) if len(on_root) >= 2 else float(chord[0])
+    else:
+        root = c.values["rootchord"]
     tip = 2 * area / h - root
     if tip < 0:
         root, tip = 2 * area / h, 0.0
@@ -464,11 +468,11 @@ def import_design(path: str | Path, *, simulation: int | None = None, motor_file
         For anything that cannot be read or represented.
     """
     doc = read_ork(path)
-    design = read_components(doc)
-    warnings = list(doc.warnings)
-    dropped = list(design.dropped)
     sims = read_simulations(doc)
     sim = select_simulation(doc, sims, simulation)
+    design = read_components(doc, config_id=sim.config_id if sim is not None and sim.config_id else None)
+    warnings = list(doc.warnings)
+    dropped = list(design.dropped)
     written_by_gncsim = doc.creator.startswith("gncsim")
     if written_by_gncsim:
         mass_from_simulation = True

@@ -168,3 +168,94 @@ def test_recovery_and_launch_lug_are_mapped(tmp_path):
     assert rail["button_station"] == pytest.approx(0.15 + 0.1 + 0.03)   # aft end of the lug
     result.write(tmp_path / "with_chutes.yaml")
     load_rocket_file(tmp_path / "with_chutes.yaml")
+
+
+NOSE_SHAPES = [("conical", 0.0, {"shape": "conical"}), ("ogive", 1.0, {"shape": "tangent_ogive"}),
+               ("ogive", 0.0, {"shape": "conical"}), ("ogive", 0.6, {"shape": "tangent_ogive"}),
+               ("ellipsoid", 0.0, {"shape": "elliptical"}), ("power", 0.5, {"shape": "power", "shape_parameter": 0.5}),
+               ("parabolic", 0.75, {"shape": "parabolic", "shape_parameter": 0.75}),
+               ("haack", 0.0, {"shape": "von_karman"}), ("haack", 0.333, {"shape": "haack", "shape_parameter": 0.333})]
+
+
+@pytest.mark.parametrize("shape,param,expected", NOSE_SHAPES, ids=[f"{s}-{p}" for s, p, _ in NOSE_SHAPES])
+def test_every_nose_shape_maps_and_loads(tmp_path, shape, param, expected):
+    text = ELLIPTICAL.read_text().replace("<shape>ogive</shape>", f"<shape>{shape}</shape>", 1) \
+        .replace("<shapeparameter>1.0</shapeparameter>", f"<shapeparameter>{param}</shapeparameter>", 1)
+    src = tmp_path / "n.ork"
+    src.write_text(text)
+    result = import_design(src)
+    nose = result.rocket["body"]["nose"]
+    assert {k: v for k, v in nose.items() if k != "length"} == expected
+    assert (shape == "ogive" and param not in (0.0, 1.0)) == any("secant ogive" in w for w in result.warnings)
+    result.write(tmp_path / "n.yaml")
+    load_rocket_file(tmp_path / "n.yaml")
+
+
+def _freeform(points: str) -> str:
+    return ELLIPTICAL.read_text().replace("<ellipticalfinset>", "<freeformfinset>", 1) \
+        .replace("</ellipticalfinset>", f"<finpoints>{points}</finpoints></freeformfinset>", 1)
+
+
+def test_free_form_trapezoid_is_the_same_trapezoid(tmp_path):
+    pts = '<point x="0.0" y="0.0"/><point x="0.03" y="0.06"/><point x="0.07" y="0.06"/><point x="0.09" y="0.0"/>'
+    src = tmp_path / "f.ork"
+    src.write_text(_freeform(pts))
+    result = import_design(src)
+    fin = result.rocket["fins"][0].value
+    assert (fin["root_chord"], fin["span"]) == (0.09, 0.06)
+    assert fin["tip_chord"] == pytest.approx(0.04, rel=1e-6)
+    assert fin["sweep_length"] == pytest.approx(0.03, rel=1e-4)
+    assert any("free-form planform" in w for w in result.warnings)
+
+
+def test_free_form_polygon_keeps_area_and_span(tmp_path):
+    # a fin with a notch: area by the shoelace formula
+    xy = [(0.0, 0.0), (0.02, 0.05), (0.05, 0.07), (0.08, 0.07), (0.07, 0.03), (0.1, 0.0)]
+    area = 0.5 * abs(sum(x1 * y2 - x2 * y1 for (x1, y1), (x2, y2) in zip(xy, xy[1:] + xy[:1])))
+    src = tmp_path / "f.ork"
+    src.write_text(_freeform("".join(f'<point x="{x}" y="{y}"/>' for x, y in xy)))
+    fin = import_design(src).rocket["fins"][0].value
+    assert fin["span"] == 0.07
+    assert (fin["root_chord"] + fin["tip_chord"]) / 2 * fin["span"] == pytest.approx(area, rel=1e-3)
+
+
+@pytest.mark.parametrize("cant,rotation,count", [(2.5, 45.0, 3), (-1.0, 10.0, 6), (0.0, 0.0, 1)])
+def test_cant_rotation_and_count(tmp_path, cant, rotation, count):
+    text = ELLIPTICAL.read_text().replace("<cant>0.0</cant>", f"<cant>{cant}</cant>", 1) \
+        .replace("<rotation>0.0</rotation>", f"<rotation>{rotation}</rotation>", 1) \
+        .replace("<fincount>4</fincount>", f"<fincount>{count}</fincount>", 1)
+    src = tmp_path / "c.ork"
+    src.write_text(text)
+    fin = import_design(src).rocket["fins"][0].value
+    assert (fin["cant_deg"], fin["theta_deg"], fin["count"]) == (cant, rotation, count)
+
+
+def test_shoulders_add_their_mass():
+    from gncsim.openrocket.mass import structure_mass
+    from gncsim.openrocket.reader import parse_ork_bytes
+
+    base = structure_mass(read_components(read_ork(ELLIPTICAL))).mass
+    text = ELLIPTICAL.read_text().replace(
+        "<aftshoulderradius>0.0</aftshoulderradius>\n            <aftshoulderlength>0.0</aftshoulderlength>\n"
+        "            <aftshoulderthickness>0.0</aftshoulderthickness>",
+        "<aftshoulderradius>0.023</aftshoulderradius>\n            <aftshoulderlength>0.04</aftshoulderlength>\n"
+        "            <aftshoulderthickness>0.002</aftshoulderthickness>", 1)
+    with_shoulder = structure_mass(read_components(parse_ork_bytes(text.encode()))).mass
+    assert with_shoulder - base == pytest.approx(680.0 * math.pi * (0.023**2 - 0.021**2) * 0.04, rel=1e-9)
+
+
+def test_the_chosen_simulation_selects_its_motor_configuration(tmp_path):
+    text = ELLIPTICAL.read_text()
+    other = ('<motor configid="other"><type>reload</type><manufacturer>Test</manufacturer><designation>H100</designation>'
+             '<diameter>0.038</diameter><length>0.15</length><delay>none</delay></motor>')
+    text = text.replace("<ignitionconfiguration", other + "<ignitionconfiguration", 1)
+    sim = text[text.index("<simulation "):text.index("</simulation>") + len("</simulation>")]
+    text = text.replace("</simulations>", sim.replace("ec6edfa9-112a-476c-a523-dd9e6390c7e2", "other") + "</simulations>", 1)
+    src = tmp_path / "two.ork"
+    src.write_text(text)
+    first = import_design(src, simulation=1)
+    second = import_design(src, simulation=2)
+    assert "G66-LR" in first.rocket["motor"].comment and "H100" in second.rocket["motor"].comment
+    assert second.rocket["motor"].value["nozzle_station"] == first.rocket["motor"].value["nozzle_station"]
+    # the longer motor sits further forward: its CG moves the wet CG forward
+    assert second.rocket["mass"].value["wet"]["cg"] < first.rocket["mass"].value["wet"]["cg"]
