@@ -17,26 +17,12 @@ import numpy as np
 
 from ..dynamics import kernel as K
 from ..dynamics import layout as L
-from ..gnc.interfaces import FlightSoftware, TruthNavigation, TruthSample
+from ..gnc.interfaces import FlightSoftware, TruthNavigation
 from .log import BatchResult
 from .plant import Plant
+from .truth import truth_sample
 
 __all__ = ["simulate", "truth_sample"]
-
-
-def truth_sample(plant: Plant, t: float, states: np.ndarray, phases: np.ndarray, aux: np.ndarray,
-                 deltas: np.ndarray) -> TruthSample:
-    """The truth the flight software sees at ``t`` (inertial acceleration from the plant)."""
-    n = states.shape[0]
-    acc = np.zeros((n, 3))
-    dx = np.empty(L.N_STATE)
-    diag = np.empty(K.N_DIAG)
-    turb_grid, turb = plant.turb
-    for i in range(n):
-        K.derivatives(t, states[i], int(phases[i]), aux[i, K.A_CDA], plant.params[i], plant.aero, plant.fins,
-                      plant.motor, plant.env, turb_grid, turb[i], deltas[i], dx, diag)
-        acc[i] = diag[K.D_AX], diag[K.D_AY], diag[K.D_AZ]
-    return TruthSample(t, states.copy(), phases.copy(), acc)
 
 
 def _rows_needed(plant: Plant, log_interval: float) -> int:
@@ -79,6 +65,7 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
     states, phases, aux, events = plant.initial_state()
     n = plant.n
     deltas = np.zeros((n, max(plant.n_fins, 1)))
+    actuator_fm = np.zeros((n, 6))
     if log_interval is None:
         log_interval = plant.model.settings.log_interval
     rows = _rows_needed(plant, log_interval) if log else 0
@@ -86,9 +73,11 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
     log_n = np.zeros(n, dtype=np.int64)
     t_stop = float(np.max(plant.params[:, L.param_index("t_max")])) if t_end is None else float(t_end)
 
+    tables = plant.tables
+
     def run_to(t_target):
-        return K.advance(t_target, states, phases, aux, events, plant.params, plant.aero, plant.fins, plant.motor,
-                         plant.env, plant.turb, deltas, logbuf, log_n, float(log_interval))
+        return K.advance(t_target, states, phases, aux, events, plant.params, tables, deltas, actuator_fm,
+                         logbuf, log_n, float(log_interval))
 
     if software.is_passive and isinstance(software.navigation, TruthNavigation):
         run_to(t_stop)
@@ -103,7 +92,7 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
         while True:
             due = [k for k in range(len(comps)) if counts[k] * periods[k] <= t + 1e-9]
             if due:
-                truth = truth_sample(plant, t, states, phases, aux, deltas)
+                truth = truth_sample(plant, t, states, phases, aux, deltas, actuator_fm)
                 for k in due:
                     name, comp = comps[k]
                     counts[k] += 1

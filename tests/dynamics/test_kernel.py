@@ -15,10 +15,9 @@ from gncsim.flight.simulation import simulate
 
 def _vacuum(plant):
     """Zero the air density (and so every aerodynamic force) of a plant."""
-    grid, tab = plant.env
-    tab = tab.copy()
+    tab = plant.env.values.copy()
     tab[:, 2] = 0.0
-    plant.env = (grid, tab)
+    plant.env = plant.env._replace(values=tab)
     return plant
 
 
@@ -109,11 +108,11 @@ def test_torque_free_spin_conserves_angular_momentum_and_energy(calisto_model):
     diag = np.empty(K.N_DIAG)
     t, dt = 100.0, 0.002
     delta = np.zeros(plant.n_fins)
-    turb_grid, turb = plant.turb
+    act = np.zeros(6)
+    tab = plant.flight_tables(0)
     norms, wy = [], []
     for _ in range(5000):
-        K.rk4_step(t, x, dt, L.COAST, 0.0, prm, plant.aero, plant.fins, plant.motor, plant.env, turb_grid,
-                   turb[0], delta, out, diag)
+        K.rk4_step(t, x, dt, L.COAST, 0.0, prm, tab, delta, act, out, diag)
         x[:] = out
         t += dt
         norms.append(np.linalg.norm(x[6:10]))

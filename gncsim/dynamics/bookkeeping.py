@@ -1,0 +1,16 @@
+"""Columns of the per-flight bookkeeping array ``aux (N, N_AUX)`` that the compiled plant carries between calls."""
+
+from __future__ import annotations
+
+__all__ = ["AUX_NAMES", "N_AUX", "A_T", "A_APOGEE", "A_NEXT_CHUTE", "A_PEND_IDX", "A_PEND_T", "A_AFTER_T", "A_CDA",
+           "A_RX", "A_RY", "A_RZ", "A_LAST_LOG", "A_VZPREV", "A_DONE"]
+
+#: Time, apogee flag, next parachute to arm, pending opening (index, time), time of an
+#: ``after`` trigger, open drag area, rail origin, time of the last log row, (unused), done flag.
+AUX_NAMES = (
+    "t", "apogee_reached", "next_chute", "pending_open_index", "pending_open_time",
+    "after_trigger_time", "cda", "rail_x0", "rail_y0", "rail_z0", "last_log_t", "vz_prev", "done",
+)
+N_AUX = len(AUX_NAMES)
+(A_T, A_APOGEE, A_NEXT_CHUTE, A_PEND_IDX, A_PEND_T, A_AFTER_T, A_CDA, A_RX, A_RY, A_RZ, A_LAST_LOG, A_VZPREV,
+ A_DONE) = range(N_AUX)

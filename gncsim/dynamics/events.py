@@ -1,0 +1,103 @@
+"""Events located inside a step: rail exit, apogee, parachute altitude trigger and landing.
+
+Each event is the zero crossing of a scalar function of the state
+(:func:`event_value`). :func:`detect_event` tells whether one crossed during
+a step, and :func:`locate` finds the step size that lands on it, so that the
+reported values do not move with the step size.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from . import layout as L
+from .bookkeeping import A_APOGEE, A_NEXT_CHUTE, A_PEND_IDX, A_RX, A_RY, A_RZ
+from .frames import up_velocity
+from .motion import rk4_step
+
+__all__ = ["EVENT_NONE", "EVENT_RAIL", "EVENT_APOGEE", "EVENT_ALTITUDE", "EVENT_LANDING", "event_value",
+           "detect_event", "locate"]
+
+EVENT_NONE, EVENT_RAIL, EVENT_APOGEE, EVENT_ALTITUDE, EVENT_LANDING = 0, 1, 2, 3, 4
+
+
+@njit(cache=True, inline="always")
+def event_value(kind, x, prm, aux, value):
+    """The function whose zero is event ``kind``: rail travel left, vertical speed, height above a trigger, height.
+
+    ``aux`` is the flight's bookkeeping row; ``value`` the trigger height of
+    an altitude event, m above ground.
+    """
+    if kind == EVENT_RAIL:
+        s = ((x[0] - aux[A_RX]) * prm[L.P_RAIL_EX] + (x[1] - aux[A_RY]) * prm[L.P_RAIL_EY]
+             + (x[2] - aux[A_RZ]) * prm[L.P_RAIL_EZ])
+        return s - prm[L.P_RAIL_LENGTH]
+    if kind == EVENT_APOGEE:
+        return up_velocity(x)
+    if kind == EVENT_ALTITUDE:
+        return x[2] - prm[L.P_Z_GROUND] - value
+    return x[2] - prm[L.P_Z_GROUND]
+
+
+@njit(cache=True, inline="always")
+def detect_event(phase, x, x_new, prm, aux):
+    """The event that happened between states ``x`` and ``x_new`` of one step, and its trigger value.
+
+    At most one per step, in the order rail exit, apogee, parachute altitude
+    trigger, landing. Returns ``(kind, value)``.
+    """
+    kind = EVENT_NONE
+    value = 0.0
+    if phase == L.RAIL:
+        if event_value(EVENT_RAIL, x_new, prm, aux, 0.0) >= 0.0:
+            kind = EVENT_RAIL
+    elif phase == L.POWERED or phase == L.COAST or phase == L.DESCENT:
+        if aux[A_APOGEE] == 0.0 and phase != L.DESCENT and up_velocity(x) > 0.0 and up_velocity(x_new) <= 0.0:
+            kind = EVENT_APOGEE
+        k_next = int(aux[A_NEXT_CHUTE])
+        if (kind == EVENT_NONE and aux[A_APOGEE] > 0.0 and aux[A_PEND_IDX] < 0.0
+                and k_next < int(prm[L.P_N_CHUTES])
+                and int(prm[L.P_CHUTE0 + L.CHUTE_STRIDE * k_next + 1]) == L.TRIGGER_ALTITUDE):
+            hv = prm[L.P_CHUTE0 + L.CHUTE_STRIDE * k_next + 2]
+            if event_value(EVENT_ALTITUDE, x, prm, aux, hv) > 0.0 and event_value(EVENT_ALTITUDE, x_new, prm, aux, hv) <= 0.0:
+                kind = EVENT_ALTITUDE
+                value = hv
+        if kind == EVENT_NONE and x_new[2] < prm[L.P_Z_GROUND] and x[2] >= prm[L.P_Z_GROUND]:
+            kind = EVENT_LANDING
+    return kind, value
+
+
+@njit(cache=True)
+def locate(kind, value, t, x, h, phase, cda, prm, aux, tab, delta, act, out, diag0):
+    """Step size in (0, h] at which event ``kind`` crosses zero (Illinois false position).
+
+    Leaves the state at that instant in ``out`` and returns the step size.
+    """
+    g_lo = event_value(kind, x, prm, aux, value)
+    lo, hi = 0.0, h
+    rk4_step(t, x, h, phase, cda, prm, tab, delta, act, out, diag0)
+    g_hi = event_value(kind, out, prm, aux, value)
+    side = 0
+    hm = hi
+    for _ in range(60):
+        if g_hi == g_lo:
+            hm = hi
+        else:
+            hm = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
+        if hm <= lo or hm >= hi:
+            hm = 0.5 * (lo + hi)
+        rk4_step(t, x, hm, phase, cda, prm, tab, delta, act, out, diag0)
+        gm = event_value(kind, out, prm, aux, value)
+        if abs(gm) < 1e-10 or hi - lo < 1e-10:
+            break
+        if (gm > 0.0) == (g_hi > 0.0):
+            hi, g_hi = hm, gm
+            if side == -1:
+                g_lo *= 0.5
+            side = -1
+        else:
+            lo, g_lo = hm, gm
+            if side == 1:
+                g_hi *= 0.5
+            side = 1
+    return hm

@@ -1,0 +1,86 @@
+"""Frames and attitude: C_BI(q) of eq. (6), Ω(ω) of eq. (7) and the rotations between ENU and body.
+
+The inertial frame is ENU; body x points out of the nose (paper Fig. 2).
+q_IB is scalar first.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["dcm_bi", "quat_from_dcm_bi", "body_to_inertial", "inertial_to_body", "up_velocity", "quaternion_rate"]
+
+
+@njit(cache=True)
+def dcm_bi(q, out):
+    """Rotation matrix C_BI(q_IB) from the inertial to the body frame, eq. (6)."""
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    out[0, 0] = 1.0 - 2.0 * (q2 * q2 + q3 * q3)
+    out[0, 1] = 2.0 * (q1 * q2 + q0 * q3)
+    out[0, 2] = 2.0 * (q1 * q3 - q0 * q2)
+    out[1, 0] = 2.0 * (q1 * q2 - q0 * q3)
+    out[1, 1] = 1.0 - 2.0 * (q1 * q1 + q3 * q3)
+    out[1, 2] = 2.0 * (q2 * q3 + q0 * q1)
+    out[2, 0] = 2.0 * (q1 * q3 + q0 * q2)
+    out[2, 1] = 2.0 * (q2 * q3 - q0 * q1)
+    out[2, 2] = 1.0 - 2.0 * (q1 * q1 + q2 * q2)
+
+
+@njit(cache=True, inline="always")
+def body_to_inertial(c, bx, by, bz):
+    """C_BIᵀ·b: a body-frame vector in ENU, with ``c`` the matrix of eq. (6)."""
+    return (c[0, 0] * bx + c[1, 0] * by + c[2, 0] * bz,
+            c[0, 1] * bx + c[1, 1] * by + c[2, 1] * bz,
+            c[0, 2] * bx + c[1, 2] * by + c[2, 2] * bz)
+
+
+@njit(cache=True, inline="always")
+def inertial_to_body(c, ix, iy, iz):
+    """C_BI·v: an ENU vector in the body frame, eq. (6)."""
+    return (c[0, 0] * ix + c[0, 1] * iy + c[0, 2] * iz,
+            c[1, 0] * ix + c[1, 1] * iy + c[1, 2] * iz,
+            c[2, 0] * ix + c[2, 1] * iy + c[2, 2] * iz)
+
+
+@njit(cache=True, inline="always")
+def up_velocity(x):
+    """Vertical (Up) component of C_BIᵀ v_B, eqs. (2) and (6), straight from the state's quaternion."""
+    q0, q1, q2, q3 = x[6], x[7], x[8], x[9]
+    return (2.0 * (q1 * q3 - q0 * q2) * x[3] + 2.0 * (q2 * q3 + q0 * q1) * x[4]
+            + (1.0 - 2.0 * (q1 * q1 + q2 * q2)) * x[5])
+
+
+@njit(cache=True, inline="always")
+def quaternion_rate(q0, q1, q2, q3, wx, wy, wz):
+    """q̇_IB = ½ Ω(ω_B) q_IB, eq. (4) with Ω of eq. (7)."""
+    return (0.5 * (-wx * q1 - wy * q2 - wz * q3),
+            0.5 * (wx * q0 + wz * q2 - wy * q3),
+            0.5 * (wy * q0 - wz * q1 + wx * q3),
+            0.5 * (wz * q0 + wy * q1 - wx * q2))
+
+
+def quat_from_dcm_bi(c: np.ndarray) -> np.ndarray:
+    """Quaternion q_IB (scalar first) whose eq. (6) matrix is ``c`` (Shepperd's method)."""
+    r = np.asarray(c, dtype=float).T  # body -> inertial
+    tr = np.trace(r)
+    cands = np.array([tr, r[0, 0], r[1, 1], r[2, 2]])
+    k = int(np.argmax(cands))
+    if k == 0:
+        q0 = 0.5 * math.sqrt(1.0 + tr)
+        q = [q0, (r[2, 1] - r[1, 2]) / (4 * q0), (r[0, 2] - r[2, 0]) / (4 * q0), (r[1, 0] - r[0, 1]) / (4 * q0)]
+    elif k == 1:
+        q1 = 0.5 * math.sqrt(1.0 + 2 * r[0, 0] - tr)
+        q = [(r[2, 1] - r[1, 2]) / (4 * q1), q1, (r[0, 1] + r[1, 0]) / (4 * q1), (r[0, 2] + r[2, 0]) / (4 * q1)]
+    elif k == 2:
+        q2 = 0.5 * math.sqrt(1.0 + 2 * r[1, 1] - tr)
+        q = [(r[0, 2] - r[2, 0]) / (4 * q2), (r[0, 1] + r[1, 0]) / (4 * q2), q2, (r[1, 2] + r[2, 1]) / (4 * q2)]
+    else:
+        q3 = 0.5 * math.sqrt(1.0 + 2 * r[2, 2] - tr)
+        q = [(r[1, 0] - r[0, 1]) / (4 * q3), (r[0, 2] + r[2, 0]) / (4 * q3), (r[1, 2] + r[2, 1]) / (4 * q3), q3]
+    q = np.array(q)
+    if q[0] < 0:
+        q = -q
+    return q / np.linalg.norm(q)

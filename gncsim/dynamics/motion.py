@@ -1,0 +1,213 @@
+"""Equations of motion, eqs. (1)–(5), and the RK4 step of the compiled plant.
+
+:func:`derivatives` sums the forces of eq. (14) and the moments of eq. (15)
+by source (:mod:`gncsim.dynamics.forces`) and applies the phase's equations:
+the 6-DOF rigid body of eqs. (2)–(5), the rail constraint, or the 3-DOF
+parachute descent of eq. (16).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from . import layout as L
+from .environment import atmosphere_at, wind_at
+from .forces import actuator_force, aero_forces, gravity_body, parachute_force, thrust_at
+from .frames import body_to_inertial, dcm_bi, inertial_to_body, quaternion_rate
+from .mass import mass_flow, mass_properties
+
+__all__ = [
+    "derivatives", "rk4_step", "N_DIAG", "D_MACH", "D_ALPHA", "D_QBAR", "D_THRUST", "D_FAX", "D_FAY", "D_FAZ",
+    "D_MAX", "D_MAY", "D_MAZ", "D_AX", "D_AY", "D_AZ", "D_AIRSPEED", "D_WX", "D_WY", "D_WZ", "D_RHO", "D_A",
+    "D_XCG",
+]
+
+#: Diagnostics returned by :func:`derivatives` (one float each).
+N_DIAG = 20
+(D_MACH, D_ALPHA, D_QBAR, D_THRUST, D_FAX, D_FAY, D_FAZ, D_MAX, D_MAY, D_MAZ, D_AX, D_AY, D_AZ, D_AIRSPEED,
+ D_WX, D_WY, D_WZ, D_RHO, D_A, D_XCG) = range(N_DIAG)
+
+
+@njit(cache=True)
+def _solve3(a, b0, b1, b2):
+    """Solve the 3×3 system a·x = b by Cramer's rule."""
+    det = (a[0, 0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
+           - a[0, 1] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
+           + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]))
+    inv = 1.0 / det
+    x0 = inv * (b0 * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
+                - a[0, 1] * (b1 * a[2, 2] - a[1, 2] * b2)
+                + a[0, 2] * (b1 * a[2, 1] - a[1, 1] * b2))
+    x1 = inv * (a[0, 0] * (b1 * a[2, 2] - a[1, 2] * b2)
+                - b0 * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
+                + a[0, 2] * (a[1, 0] * b2 - b1 * a[2, 0]))
+    x2 = inv * (a[0, 0] * (a[1, 1] * b2 - b1 * a[2, 1])
+                - a[0, 1] * (a[1, 0] * b2 - b1 * a[2, 0])
+                + b0 * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]))
+    return x0, x1, x2
+
+
+@njit(cache=True, inline="always")
+def _descent(x, m, g, rho, a_snd, wx, wy, wz, cda, dx, diag):
+    """3-DOF parachute descent, eq. (16): attitude held at identity so that v_B = v_I."""
+    fx, fy, fz, vr = parachute_force(x[3], x[4], x[5], wx, wy, wz, rho, cda)
+    dx[0], dx[1], dx[2] = x[3], x[4], x[5]
+    dx[3], dx[4], dx[5] = fx / m, fy / m, (fz - m * g) / m
+    diag[D_AX], diag[D_AY], diag[D_AZ] = dx[3], dx[4], dx[5]
+    diag[D_AIRSPEED] = vr
+    diag[D_MACH] = vr / a_snd
+    diag[D_QBAR] = 0.5 * rho * vr * vr
+    diag[D_FAX], diag[D_FAY], diag[D_FAZ] = fx, fy, fz
+
+
+@njit(cache=True)
+def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
+    """State derivative, eqs. (1)–(5) with the forces of eq. (14) and moments of eq. (15).
+
+    Parameters
+    ----------
+    t : float
+        Time, s.
+    x : ndarray (14,)
+        State (p_I, v_B, q_IB, ω_B, m).
+    phase : int
+        Flight phase (layout.PHASE_NAMES). The rail phase keeps the attitude
+        and applies only the body-x force; the descent phase is the 3-DOF
+        parachute model of eq. (16); pre-launch, landed and failed do not move.
+    cda : float
+        Drag area of the open parachute, m² (descent phase).
+    prm : ndarray (N_PARAMS,)
+        The flight's parameter row.
+    tab : FlightTables
+        The flight's tables (:func:`gncsim.dynamics.tables.flight_tables`).
+    delta : ndarray (nF,)
+        Commanded fin deflections, rad (held between flight-software samples).
+    act : ndarray (6,)
+        Actuator force and moment about the CG in the body frame, F_B^d and
+        M_B^d of eqs. (14)–(15) (not applied in the descent phase).
+    dx : ndarray (14,)
+        Output: the derivative.
+    diag : ndarray (N_DIAG,)
+        Output: Mach, α, dynamic pressure, thrust, aero force and moment,
+        inertial acceleration, airspeed, wind, density, speed of sound, CG.
+    """
+    for k in range(14):
+        dx[k] = 0.0
+    for k in range(N_DIAG):
+        diag[k] = 0.0
+    if phase == L.PRELAUNCH or phase == L.LANDED or phase == L.FAILED:
+        return
+    g = prm[L.P_GRAVITY]
+    m = x[13]
+    # ---------------------------------------------------------- environment at the CG
+    _, _, rho, a_snd = atmosphere_at(tab.atmosphere, x[2])
+    wx, wy, wz = wind_at(x[2], prm, tab.atmosphere, tab.turb_grid, tab.turb_row)
+    diag[D_WX], diag[D_WY], diag[D_WZ] = wx, wy, wz
+    diag[D_RHO], diag[D_A] = rho, a_snd
+
+    if phase == L.DESCENT:
+        _descent(x, m, g, rho, a_snd, wx, wy, wz, cda, dx, diag)
+        return
+
+    c = np.empty((3, 3))
+    dcm_bi(x[6:10], c)
+    inertia = np.empty((3, 3))
+    xcg = mass_properties(m, prm, inertia)
+    diag[D_XCG] = xcg
+
+    # ---------------------------------------------------------- air-relative velocity in the body frame
+    bwx, bwy, bwz = inertial_to_body(c, wx, wy, wz)
+    u = x[3] - bwx
+    v = x[4] - bwy
+    w = x[5] - bwz
+    vair = math.sqrt(u * u + v * v + w * w)
+    mach = vair / a_snd
+    qbar = 0.5 * rho * vair * vair
+    vperp = math.sqrt(v * v + w * w)
+    alpha = math.atan2(vperp, u)
+    diag[D_MACH], diag[D_ALPHA], diag[D_QBAR], diag[D_AIRSPEED] = mach, alpha, qbar, vair
+
+    # ---------------------------------------------------------- eq. (14) and (15), by source
+    thrust = thrust_at(t, prm, tab.motor)
+    diag[D_THRUST] = thrust
+    fax, fay, faz, max_, may, maz = aero_forces(prm, tab.aero, tab.fins, delta, u, v, w, vair, vperp, alpha,
+                                                mach, qbar, rho, a_snd, xcg, x[10], x[11], x[12], thrust > 0.0)
+    diag[D_FAX], diag[D_FAY], diag[D_FAZ] = fax, fay, faz
+    diag[D_MAX], diag[D_MAY], diag[D_MAZ] = max_, may, maz
+    gx, gy, gz = gravity_body(c, m, g)
+    dfx, dfy, dfz, dmx, dmy, dmz = actuator_force(act)
+    fx = fax + thrust + gx + dfx
+    fy = fay + gy + dfy
+    fz = faz + gz + dfz
+    mx = max_ + dmx
+    my = may + dmy
+    mz = maz + dmz
+
+    dx[13] = mass_flow(thrust, prm)  # eq. (1)
+
+    if phase == L.RAIL:
+        # attitude held to the rail, body-x force only
+        ax = fx / m
+        if x[3] <= 0.0 and ax < 0.0:
+            ax = 0.0
+        dx[3] = ax
+        fy = 0.0
+        fz = 0.0
+        vx, vy, vz = x[3], 0.0, 0.0
+    else:
+        vx, vy, vz = x[3], x[4], x[5]
+        wbx, wby, wbz = x[10], x[11], x[12]
+        # eq. (3)
+        dx[3] = fx / m - (wby * vz - wbz * vy)
+        dx[4] = fy / m - (wbz * vx - wbx * vz)
+        dx[5] = fz / m - (wbx * vy - wby * vx)
+        # eq. (5)
+        iw0 = inertia[0, 0] * wbx + inertia[0, 1] * wby + inertia[0, 2] * wbz
+        iw1 = inertia[1, 0] * wbx + inertia[1, 1] * wby + inertia[1, 2] * wbz
+        iw2 = inertia[2, 0] * wbx + inertia[2, 1] * wby + inertia[2, 2] * wbz
+        dx[10], dx[11], dx[12] = _solve3(inertia, mx - (wby * iw2 - wbz * iw1), my - (wbz * iw0 - wbx * iw2),
+                                         mz - (wbx * iw1 - wby * iw0))
+        # eq. (4) with Ω(ω) of eq. (7)
+        dx[6], dx[7], dx[8], dx[9] = quaternion_rate(x[6], x[7], x[8], x[9], wbx, wby, wbz)
+    # eq. (2): position rate is the body velocity rotated to the inertial frame (C_BI transposed)
+    dx[0], dx[1], dx[2] = body_to_inertial(c, vx, vy, vz)
+    # inertial acceleration a_I = C_BI^T F_B / m
+    if phase == L.RAIL:
+        bx, by, bz = dx[3], 0.0, 0.0
+    else:
+        bx, by, bz = fx / m, fy / m, fz / m
+    diag[D_AX], diag[D_AY], diag[D_AZ] = body_to_inertial(c, bx, by, bz)
+
+
+@njit(cache=True)
+def rk4_step(t, x, h, phase, cda, prm, tab, delta, act, out, diag0):
+    """One classical fourth-order Runge–Kutta step of size ``h`` of eqs. (1)–(5); renormalises the quaternion.
+
+    ``diag0`` receives the diagnostics at the start of the step.
+    """
+    n = x.shape[0]
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    tmp = np.empty(n)
+    dg = np.empty(N_DIAG)
+    derivatives(t, x, phase, cda, prm, tab, delta, act, k1, diag0)
+    for k in range(n):
+        tmp[k] = x[k] + 0.5 * h * k1[k]
+    derivatives(t + 0.5 * h, tmp, phase, cda, prm, tab, delta, act, k2, dg)
+    for k in range(n):
+        tmp[k] = x[k] + 0.5 * h * k2[k]
+    derivatives(t + 0.5 * h, tmp, phase, cda, prm, tab, delta, act, k3, dg)
+    for k in range(n):
+        tmp[k] = x[k] + h * k3[k]
+    derivatives(t + h, tmp, phase, cda, prm, tab, delta, act, k4, dg)
+    for k in range(n):
+        out[k] = x[k] + h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+    qn = math.sqrt(out[6] ** 2 + out[7] ** 2 + out[8] ** 2 + out[9] ** 2)
+    if qn > 0.0:
+        for k in range(6, 10):
+            out[k] /= qn

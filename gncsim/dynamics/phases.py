@@ -1,0 +1,183 @@
+"""The phase machine of paper section III.B: step ends, divergence checks and transitions.
+
+Phases (``layout.PHASE_NAMES``): pre-launch → rail → powered → coast →
+descent → landed, or failed. Parachutes open in sequence: each one is armed
+after the previous one opened, fires on its trigger (apogee, altitude or a
+time after arming) and opens after its delay; the first opening switches the
+flight to the 3-DOF descent of eq. (16).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from . import layout as L
+from .bookkeeping import A_AFTER_T, A_APOGEE, A_CDA, A_NEXT_CHUTE, A_PEND_IDX, A_PEND_T
+from .events import EVENT_ALTITUDE, EVENT_APOGEE, EVENT_LANDING, EVENT_RAIL
+from .forces import next_thrust_breakpoint
+from .frames import body_to_inertial, dcm_bi
+from .motion import D_ALPHA, D_AIRSPEED
+
+__all__ = ["step_end", "arm_next_chute", "check_failure", "transitions"]
+
+_INF = 1.0e300
+
+
+@njit(cache=True, inline="always")
+def step_end(t, t_target, phase, prm, aux, motor, t_burn):
+    """End of the next step from ``t``: ``dt`` (``dt_descent`` under canopy), clipped to known-time events.
+
+    The step stops at ``t_target``, ``t_max``, ignition, burnout, every point
+    of the thrust curve (RK4 keeps its order on each linear piece), a pending
+    parachute opening and an ``after`` trigger.
+    """
+    h = prm[L.P_DT_DESCENT] if phase == L.DESCENT else prm[L.P_DT]
+    t_next = t + h
+    if t_next > t_target:
+        t_next = t_target
+    if t_next > prm[L.P_T_MAX]:
+        t_next = prm[L.P_T_MAX]
+    if phase == L.PRELAUNCH and t_next > prm[L.P_T_IGNITION]:
+        t_next = prm[L.P_T_IGNITION]
+    if t < t_burn - 1e-12 and t_next > t_burn:
+        t_next = t_burn
+    if t < t_burn and phase != L.PRELAUNCH:
+        tb = next_thrust_breakpoint(t, prm, motor)
+        if t_next > tb:
+            t_next = tb
+    if aux[A_PEND_IDX] >= 0.0 and t_next > aux[A_PEND_T]:
+        t_next = aux[A_PEND_T]
+    if aux[A_AFTER_T] < _INF and t_next > aux[A_AFTER_T]:
+        t_next = aux[A_AFTER_T]
+    return t_next
+
+
+@njit(cache=True, inline="always")
+def _fire_chute(k, t, prm, aux, ev):
+    """Trigger parachute ``k`` at ``t``: it opens after its delay."""
+    base = L.P_CHUTE0 + L.CHUTE_STRIDE * k
+    ev[L.E_CHUTE_TRIGGER0 + k] = t
+    aux[A_PEND_IDX] = k
+    aux[A_PEND_T] = t + prm[base + 3]
+    aux[A_NEXT_CHUTE] = k + 1
+    aux[A_AFTER_T] = _INF
+
+
+@njit(cache=True)
+def arm_next_chute(t, x, prm, aux, ev):
+    """Arm parachute ``next_chute``: fire its trigger now if its condition already holds."""
+    k = int(aux[A_NEXT_CHUTE])
+    if k >= int(prm[L.P_N_CHUTES]) or aux[A_PEND_IDX] >= 0.0:
+        return
+    base = L.P_CHUTE0 + L.CHUTE_STRIDE * k
+    kind = int(prm[base + 1])
+    value = prm[base + 2]
+    fire = False
+    if kind == L.TRIGGER_APOGEE:
+        fire = aux[A_APOGEE] > 0.0
+    elif kind == L.TRIGGER_ALTITUDE:
+        fire = aux[A_APOGEE] > 0.0 and x[2] - prm[L.P_Z_GROUND] <= value
+    if kind == L.TRIGGER_AFTER and aux[A_AFTER_T] >= _INF:
+        aux[A_AFTER_T] = t + value
+        if value <= 0.0:
+            fire = True
+    if fire:
+        _fire_chute(k, t, prm, aux, ev)
+
+
+@njit(cache=True, inline="always")
+def check_failure(x, phase, aux, diag0, ev):
+    """Phase after the divergence checks: a NaN or infinite state, or tumbling on ascent (α > 90°).
+
+    Sets the ``failure`` event (``layout.FAILURE_REASONS``). Returns ``(phase, failed)``.
+    """
+    for k in range(14):
+        if not math.isfinite(x[k]):
+            ev[L.E_FAILURE] = 1
+            return L.FAILED, True
+    if ((phase == L.POWERED or phase == L.COAST) and aux[A_APOGEE] == 0.0
+            and diag0[D_ALPHA] > 0.5 * math.pi and diag0[D_AIRSPEED] > 10.0):
+        ev[L.E_FAILURE] = 2
+        return L.FAILED, True
+    return phase, False
+
+
+@njit(cache=True)
+def _open_chute(t, x, phase, prm, aux, ev):
+    """Open the pending parachute: on the first one the attitude and rates are dropped (section III.B)."""
+    k = int(aux[A_PEND_IDX])
+    ev[L.E_CHUTE_OPEN0 + k] = t
+    aux[A_CDA] = prm[L.P_CHUTE0 + L.CHUTE_STRIDE * k]
+    aux[A_PEND_IDX] = -1.0
+    if phase != L.DESCENT:
+        # body frame = inertial frame from here on (eq. 16)
+        c = np.empty((3, 3))
+        dcm_bi(x[6:10], c)
+        x[3], x[4], x[5] = body_to_inertial(c, x[3], x[4], x[5])
+        x[6], x[7], x[8], x[9] = 1.0, 0.0, 0.0, 0.0
+        x[10] = x[11] = x[12] = 0.0
+        phase = L.DESCENT
+    arm_next_chute(t, x, prm, aux, ev)
+    return phase
+
+
+@njit(cache=True)
+def transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev):
+    """Phase after a step that ended at ``t`` in state ``x`` with event ``kind``; records the events.
+
+    Ignition, rail exit, burnout, apogee (and stop at apogee), parachute
+    triggers and openings, landing and the time limit, in that order. ``sp``
+    is the speed at ``t`` and ``mach`` the Mach number there (used at rail
+    exit only). Returns ``(phase, logged)`` where ``logged`` says the instant
+    must be written to the log.
+    """
+    logged = False
+    if phase == L.PRELAUNCH and t >= prm[L.P_T_IGNITION] - 1e-12:
+        phase = L.RAIL
+        logged = True
+    if kind == EVENT_RAIL:
+        ev[L.E_RAIL_EXIT_TIME] = t
+        ev[L.E_RAIL_EXIT_SPEED] = sp
+        ev[L.E_RAIL_EXIT_MACH] = mach
+        ev[L.E_RAIL_EXIT_MASS] = x[13]
+        phase = L.POWERED if t < t_burn - 1e-12 else L.COAST
+    if abs(t - t_burn) <= 1e-9 and math.isnan(ev[L.E_BURNOUT_TIME]) and phase != L.FAILED:
+        ev[L.E_BURNOUT_TIME] = t
+        ev[L.E_BURNOUT_ALTITUDE] = x[2] - prm[L.P_Z_GROUND]
+        ev[L.E_BURNOUT_SPEED] = sp
+        if phase == L.POWERED:
+            phase = L.COAST
+        logged = True
+    if kind == EVENT_APOGEE:
+        aux[A_APOGEE] = 1.0
+        ev[L.E_APOGEE_TIME] = t
+        ev[L.E_APOGEE_ALTITUDE] = x[2] - prm[L.P_Z_GROUND]
+        ev[L.E_APOGEE_X] = x[0]
+        ev[L.E_APOGEE_Y] = x[1]
+        if prm[L.P_STOP_AT_APOGEE] > 0.0:
+            phase = L.LANDED
+    if kind == EVENT_ALTITUDE or kind == EVENT_APOGEE:
+        arm_next_chute(t, x, prm, aux, ev)
+    if aux[A_AFTER_T] < _INF and t >= aux[A_AFTER_T] - 1e-12:
+        _fire_chute(int(aux[A_NEXT_CHUTE]), t, prm, aux, ev)
+        logged = True
+    if aux[A_PEND_IDX] >= 0.0 and t >= aux[A_PEND_T] - 1e-12 and phase != L.FAILED and phase != L.LANDED:
+        phase = _open_chute(t, x, phase, prm, aux, ev)
+        logged = True
+    if kind == EVENT_LANDING:
+        ev[L.E_LANDING_TIME] = t
+        ev[L.E_LANDING_X] = x[0]
+        ev[L.E_LANDING_Y] = x[1]
+        ev[L.E_LANDING_SPEED] = sp
+        c = np.empty((3, 3))
+        dcm_bi(x[6:10], c)
+        ev[L.E_LANDING_VZ] = body_to_inertial(c, x[3], x[4], x[5])[2]
+        phase = L.LANDED
+    if phase != L.LANDED and phase != L.FAILED and t >= prm[L.P_T_MAX] - 1e-12:
+        phase = L.FAILED
+        ev[L.E_FAILURE] = 3
+        logged = True
+    return phase, logged
