@@ -1,4 +1,4 @@
-"""The environment at the flight in compiled form: the atmosphere table and the wind of eqs. (8)–(13)."""
+"""The environment at the flight in compiled form: the atmosphere table and the wind of eq. (8) to eq. (13)."""
 
 from __future__ import annotations
 
@@ -29,11 +29,11 @@ def atmosphere_at(atm, z_asl):
 
 @njit(cache=True, inline="always")
 def wind_at(z_asl, prm, atm, turb_grid, turb_row):
-    """Wind vector (east, north, up) in ENU at altitude ``z_asl``, eqs. (8)–(13).
+    """Wind vector (east, north, up) in ENU at altitude ``z_asl``: eq. (8) to eq. (13).
 
     The tabulated profile wind (weather file, zero for ISA) is added to the
     power-law mean wind of eq. (8) with the logarithmic veer of eq. (9) and the
-    direction of eq. (10), and the AR(1) turbulence of eqs. (11)–(13) sampled
+    direction of eq. (10), and the AR(1) turbulence of eq. (11), eq. (12) and eq. (13) sampled
     on the flight's own grid.
     """
     grid, tab = atm.grid, atm.values
@@ -57,7 +57,7 @@ def wind_at(z_asl, prm, atm, turb_grid, turb_row):
         wn += speed * math.sin(theta)
     ti = prm[L.P_TURB_INTENSITY] * u0
     if ti > 0.0 and h > 0.0:
-        # unit-scale AR(1) samples times I0·U0, eqs. (11)-(13)
+        # unit-scale AR(1) samples times I0·U0, eq. (11), eq. (12) and eq. (13)
         j, g = uniform_bracket(turb_grid[0], turb_grid[1], turb_row.shape[0], h)
         we += ti * (turb_row[j, 0] + g * (turb_row[j + 1, 0] - turb_row[j, 0]))
         wn += ti * (turb_row[j, 1] + g * (turb_row[j + 1, 1] - turb_row[j, 1]))

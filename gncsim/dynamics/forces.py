@@ -1,4 +1,4 @@
-"""Forces and moments by source, eqs. (14)–(16): gravity, thrust, body and fin aerodynamics, actuator, parachute.
+"""Forces and moments by source, eq. (14), eq. (15) and eq. (16): gravity, thrust, body and fin aerodynamics, actuator, parachute.
 
 Every function works on one flight: ``prm`` is its parameter row
 (:mod:`gncsim.dynamics.layout`) and ``aero``/``fins``/``motor`` its
@@ -65,7 +65,7 @@ def body_aero(prm, mach_g, alpha_g, ca_tab, cn_tab, xcp_tab, cmq_tab, u, v, w, v
               q_rate, r_rate):
     """Body axial and normal force and its moment about the CG, with pitch damping (section IV.B).
 
-    The part of F_B^a and M_B^a of eqs. (14)–(15) that the body (nose, tube,
+    The part of F_B^a and M_B^a of eq. (14) and eq. (15) that the body (nose, tube,
     transitions) carries: an axial force from CA (power on or off), a normal
     force in the plane of the total angle of attack α at the body CP, and the
     damping moment of C_mq. ``ca_tab`` is the power-on or power-off CA table,
@@ -112,7 +112,7 @@ def fin_aero(prm, mach_g, alpha_g, fin_set, fin_theta, fin_cant, fin_cn, fin_xcp
     (air-relative velocity plus ω × r), its local angle of attack minus its
     cant and deflection δ_i, and its local Mach number; its normal force acts
     along e_n = (0, −sin θ, cos θ). This is the fin part of F_B^a and M_B^a of
-    eqs. (14)–(15). The fin arrays are those of the flight's
+    eq. (14) and eq. (15). The fin arrays are those of the flight's
     :class:`~gncsim.dynamics.tables.FlightFins` and
     :class:`~gncsim.dynamics.tables.AeroSet`. Returns the updated ``(fy, fz, mx, my, mz)``.
     """
@@ -154,7 +154,7 @@ def fin_aero(prm, mach_g, alpha_g, fin_set, fin_theta, fin_cant, fin_cn, fin_xcp
 @njit(cache=True, inline="always")
 def aero_forces(prm, aero, fins, delta, u, v, w, vair, vperp, alpha, mach, qbar, rho, a_snd, xcg,
                 p_rate, q_rate, r_rate, powered):
-    """Total aerodynamic force F_B^a and moment M_B^a about the CG, eqs. (14)–(15) (section IV.B).
+    """Total aerodynamic force F_B^a and moment M_B^a about the CG, eq. (14) and eq. (15) (section IV.B).
 
     Body (:func:`body_aero`) plus fins (:func:`fin_aero`) for the flight's
     :class:`~gncsim.dynamics.tables.AeroSet` ``aero`` and
@@ -183,7 +183,7 @@ def aero_forces(prm, aero, fins, delta, u, v, w, vair, vperp, alpha, mach, qbar,
 # ----------------------------------------------------------------- actuator F_B^d, M_B^d
 @njit(cache=True)
 def actuator_force(act):
-    """Actuator force F_B^d and moment M_B^d about the CG, body frame, eqs. (14)–(15).
+    """Actuator force F_B^d and moment M_B^d about the CG, body frame, eq. (14) and eq. (15).
 
     ``act`` is the flight's ``(Fx, Fy, Fz, Mx, My, Mz)``, held between
     flight-software samples. Returns it as a tuple.

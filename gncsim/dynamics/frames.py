@@ -47,7 +47,7 @@ def inertial_to_body(c, ix, iy, iz):
 
 @njit(cache=True, inline="always")
 def up_velocity(x):
-    """Vertical (Up) component of C_BIᵀ v_B, eqs. (2) and (6), straight from the state's quaternion."""
+    """Vertical (Up) component of C_BIᵀ v_B, eq. (2) and eq. (6), straight from the state's quaternion."""
     q0, q1, q2, q3 = x[6], x[7], x[8], x[9]
     return (2.0 * (q1 * q3 - q0 * q2) * x[3] + 2.0 * (q2 * q3 + q0 * q1) * x[4]
             + (1.0 - 2.0 * (q1 * q1 + q2 * q2)) * x[5])

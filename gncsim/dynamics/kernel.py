@@ -6,8 +6,8 @@ target time, the named steps of one integration step:
 
 1. the step end, clipped to the events whose time is known
    (:func:`~gncsim.dynamics.phases.step_end`);
-2. one RK4 step of eqs. (1)–(5) (:func:`~gncsim.dynamics.motion.rk4_step`),
-   with the forces of eqs. (14)–(16) by source (:mod:`gncsim.dynamics.forces`);
+2. one RK4 step of eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5) (:func:`~gncsim.dynamics.motion.rk4_step`),
+   with the forces of eq. (14), eq. (15) and eq. (16) by source (:mod:`gncsim.dynamics.forces`);
 3. event detection and location inside the step (:mod:`gncsim.dynamics.events`);
 4. running maxima (:func:`~gncsim.dynamics.record.update_maxima`);
 5. divergence checks and the phase machine of section III.B
@@ -121,7 +121,7 @@ def advance(t_target, states, phases, aux, events, params, tables, deltas, actua
         Fin deflection commands, rad, held constant over this call.
     actuator_fm : ndarray (N, 6)
         Actuator force (N) and moment about the CG (N·m) in the body frame, F_B^d and
-        M_B^d of eqs. (14)–(15), held constant over this call.
+        M_B^d of eq. (14) and eq. (15), held constant over this call.
     log : ndarray (N, rows, N_LOG)
         Time-history log (rows may be 0 to log nothing).
     log_n : ndarray (N,) int64

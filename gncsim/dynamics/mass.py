@@ -1,4 +1,4 @@
-"""The mass model in compiled form: eq. (1) for the mass flow, eqs. (17)–(18) for CG and inertia."""
+"""The mass model in compiled form: eq. (1) for the mass flow, eq. (17) and eq. (18) for CG and inertia."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def _wet_fraction(m, prm):
 
 @njit(cache=True)
 def mass_properties(m, prm, inertia):
-    """CG station and inertia tensor at mass ``m``, eqs. (17) and (18).
+    """CG station and inertia tensor at mass ``m``, eq. (17) and eq. (18).
 
     Fills ``inertia`` (3×3, body frame, about the CG) and returns x_cg (m from
     the nose tip). Both vary linearly with mass between their wet and dry values.

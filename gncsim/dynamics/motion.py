@@ -1,8 +1,8 @@
-"""Equations of motion, eqs. (1)–(5), and the RK4 step of the compiled plant.
+"""Equations of motion, eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5), and the RK4 step of the compiled plant.
 
 :func:`derivatives` sums the forces of eq. (14) and the moments of eq. (15)
 by source (:mod:`gncsim.dynamics.forces`) and applies the phase's equations:
-the 6-DOF rigid body of eqs. (2)–(5), the rail constraint, or the 3-DOF
+the 6-DOF rigid body of eq. (2), eq. (3), eq. (4) and eq. (5), the rail constraint, or the 3-DOF
 parachute descent of eq. (16).
 """
 
@@ -65,7 +65,7 @@ def _descent(x, m, g, rho, a_snd, wx, wy, wz, cda, dx, diag):
 
 @njit(cache=True)
 def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
-    """State derivative, eqs. (1)–(5) with the forces of eq. (14) and moments of eq. (15).
+    """State derivative, eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5) with the forces of eq. (14) and moments of eq. (15).
 
     Parameters
     ----------
@@ -87,7 +87,7 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
         Commanded fin deflections, rad (held between flight-software samples).
     act : ndarray (6,)
         Actuator force and moment about the CG in the body frame, F_B^d and
-        M_B^d of eqs. (14)–(15) (not applied in the descent phase).
+        M_B^d of eq. (14) and eq. (15) (not applied in the descent phase).
     dx : ndarray (14,)
         Output: the derivative.
     diag : ndarray (N_DIAG,)
@@ -184,7 +184,7 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
 
 @njit(cache=True)
 def rk4_step(t, x, h, phase, cda, prm, tab, delta, act, out, diag0):
-    """One classical fourth-order Runge–Kutta step of size ``h`` of eqs. (1)–(5); renormalises the quaternion.
+    """One classical fourth-order Runge–Kutta step of size ``h`` of eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5); renormalises the quaternion.
 
     ``diag0`` receives the diagnostics at the start of the step.
     """

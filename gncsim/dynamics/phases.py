@@ -113,7 +113,7 @@ def _open_chute(t, x, phase, prm, aux, ev):
     aux[A_CDA] = prm[L.P_CHUTE0 + L.CHUTE_STRIDE * k]
     aux[A_PEND_IDX] = -1.0
     if phase != L.DESCENT:
-        # body frame = inertial frame from here on (eq. 16)
+        # body frame = inertial frame from here on (eq. (16))
         c = np.empty((3, 3))
         dcm_bi(x[6:10], c)
         x[3], x[4], x[5] = body_to_inertial(c, x[3], x[4], x[5])

@@ -44,7 +44,7 @@ def update_maxima(ev, phase, diag0, x_new, t_new):
 def log_row(log, n, t, x, phase, prm, diag):
     """Write row ``n`` of one flight's ``log`` (layout ``LOG_COLUMNS``); returns the rows used.
 
-    The ENU velocity is C_BIᵀ v_B (eqs. 2 and 6). Nothing is written once the buffer is full.
+    The ENU velocity is C_BIᵀ v_B (eq. (2) and eq. (6)). Nothing is written once the buffer is full.
     """
     if n >= log.shape[0]:
         return n

@@ -17,7 +17,7 @@ Batch bundles
     Pressure, temperature, density, speed of sound and profile wind on a
     uniform grid of altitude above sea level.
 :class:`Turbulence`
-    Unit AR(1) turbulence samples per flight on a uniform height grid (eqs. 11–13).
+    Unit AR(1) turbulence samples per flight on a uniform height grid (eq. (11), eq. (12) and eq. (13)).
 :class:`PlantTables`
     All of the above plus ``aero_index (N,)``, the table set of each flight.
 

@@ -319,6 +319,9 @@ class Plant:
         Plant
             A new plant; this one is unchanged.
         """
+        index = np.asarray(index, dtype=np.int64).reshape(-1)
+        if index.shape[0] != self.n:
+            raise ValueError(f"aero_index has {index.shape[0]} rows for {self.n} flights")
         stack = _aero_stack(list(tables))
         if stack.fin_cn.shape[1] != self.aero.fin_cn.shape[1]:
             raise ValueError(f"the tables have {stack.fin_cn.shape[1]} fin sets, the plant has "
@@ -329,7 +332,7 @@ class Plant:
             if cant.shape != (self.n, self.n_fins):
                 raise ValueError(f"fin_cant must have shape ({self.n}, {self.n_fins}), got {cant.shape}")
             fins = T.FinLayout(fins.fin_set, fins.theta, cant)
-        return replace(self, aero=stack, aero_index=np.asarray(index, dtype=np.int64), fins=fins)
+        return replace(self, aero=stack, aero_index=index, fins=fins)
 
     def select(self, indices) -> "Plant":
         """The flights ``indices`` of this batch, as a new plant (every per-flight array sliced).
@@ -373,9 +376,9 @@ class Plant:
         return self.fins.theta.shape[0]
 
     def draw_turbulence(self, seeds: list[int] | None = None) -> None:
-        """Draw each flight's AR(1) turbulence, eqs. (11)–(12), at unit intensity and unit wind speed.
+        """Draw each flight's AR(1) turbulence, eq. (11) and eq. (12), at unit intensity and unit wind speed.
 
-        The plant multiplies the samples by the flight's I0·U0 (eq. 12), so
+        The plant multiplies the samples by the flight's I0·U0 (eq. (12)), so
         dispersing the wind speed or the intensity needs no new draw. The shape
         σ(z) ∝ (z/z_ref)^α uses the z_ref and α of the flight's model (the
         nominal model unless the plant was built by :meth:`from_models`).

@@ -1,0 +1,221 @@
+"""The truth the flight software sees at a sample instant, computed for the whole batch in compiled code.
+
+:func:`truth_sample` evaluates, for every flight of a batch at once, what a
+sensor model needs: the state, the CG's kinematic acceleration and the
+specific force (what an accelerometer at the CG reads), the CG station and
+its rate, the atmosphere and the wind at the flight, and the air data. It
+returns a :class:`PlantTruth`, whose fields ``t``, ``state``, ``phase`` and
+``accel_inertial`` are those of :class:`gncsim.gnc.interfaces.TruthSample`,
+so code written for that keeps working.
+
+Frames: ENU inertial, body x out of the nose, q_IB scalar first (README).
+Under the parachute (3-DOF descent, eq. 16) the attitude is not modelled:
+the body frame is held equal to ENU, ``omega_body`` and ``omega_dot_body``
+are zero and ``alpha`` is NaN.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ..dynamics import layout as L
+from ..dynamics.bookkeeping import A_CDA
+from ..dynamics.environment import atmosphere_at, wind_at
+from ..dynamics.frames import body_to_inertial, dcm_bi, inertial_to_body
+from ..dynamics.mass import cg_rate, mass_properties
+from ..dynamics.motion import D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_THRUST, N_DIAG, derivatives
+from ..dynamics.tables import flight_tables
+
+__all__ = ["PlantTruth", "truth_sample", "specific_force_body"]
+
+# columns of the compiled output
+_POS, _VEL_I, _VEL_B, _QUAT, _OMEGA, _OMEGA_DOT, _ACC_I, _SF_B = 0, 3, 6, 9, 13, 16, 19, 22
+_MASS, _XCG, _XCG_RATE, _AGL, _P, _T, _RHO, _A = 25, 26, 27, 28, 29, 30, 31, 32
+_WIND, _AIRSPEED, _MACH, _QBAR, _ALPHA = 33, 36, 37, 38, 39
+_N_OUT = 40
+
+
+@dataclass(frozen=True)
+class PlantTruth:
+    """True state and derived quantities of every flight at one instant (leading axis N).
+
+    Attributes
+    ----------
+    t : float
+        Time, s.
+    state : ndarray (N, 14)
+        States (p_I, v_B, q_IB, ω_B, m).
+    phase : ndarray (N,)
+        Flight phases (:data:`gncsim.dynamics.layout.PHASE_NAMES`).
+    position_enu : ndarray (N, 3)
+        CG position, ENU, m (z above sea level).
+    velocity_enu, velocity_body : ndarray (N, 3)
+        CG velocity in ENU and in the body frame, m/s.
+    quaternion : ndarray (N, 4)
+        Attitude q_IB, scalar first.
+    omega_body, omega_dot_body : ndarray (N, 3)
+        Body rate ω_B, rad/s, and its derivative of eq. (5), rad/s².
+    accel_inertial : ndarray (N, 3)
+        Kinematic acceleration of the CG, ENU, m/s² (gravity included).
+    specific_force_body : ndarray (N, 3)
+        Non-gravitational force per unit mass at the CG, body frame, m/s²:
+        what an ideal accelerometer at the CG reads (+g upward at rest).
+    mass : ndarray (N,)
+        Mass, kg.
+    xcg, xcg_rate : ndarray (N,)
+        CG station, m from the nose tip (eq. (17)), and its rate, m/s.
+    altitude_agl : ndarray (N,)
+        Height of the CG above the launch site, m.
+    pressure, temperature, density, speed_of_sound : ndarray (N,)
+        Atmosphere at the CG: Pa, K, kg/m³, m/s.
+    wind_enu : ndarray (N, 3)
+        Wind at the CG, ENU, m/s (eq. (8), eq. (9), eq. (10), eq. (11), eq. (12) and eq. (13)).
+    airspeed, mach, dynamic_pressure, alpha : ndarray (N,)
+        Air data: m/s, –, Pa, total angle of attack in rad (NaN under the parachute).
+    """
+
+    t: float
+    state: np.ndarray
+    phase: np.ndarray
+    position_enu: np.ndarray
+    velocity_enu: np.ndarray
+    velocity_body: np.ndarray
+    quaternion: np.ndarray
+    omega_body: np.ndarray
+    omega_dot_body: np.ndarray
+    accel_inertial: np.ndarray
+    specific_force_body: np.ndarray
+    mass: np.ndarray
+    xcg: np.ndarray
+    xcg_rate: np.ndarray
+    altitude_agl: np.ndarray
+    pressure: np.ndarray
+    temperature: np.ndarray
+    density: np.ndarray
+    speed_of_sound: np.ndarray
+    wind_enu: np.ndarray
+    airspeed: np.ndarray
+    mach: np.ndarray
+    dynamic_pressure: np.ndarray
+    alpha: np.ndarray
+
+
+@njit(cache=True)
+def specific_force_body(phase, x, c, g, dx, diag, act):
+    """Specific force at the CG in the body frame: (F_B − C_BI F_I^g)/m, from eq. (14).
+
+    In free flight it is the aerodynamic, thrust and actuator force over the
+    mass; on the rail the kinematic acceleration (ẍ along the rail) minus
+    gravity, C_BI·(0, 0, g) added; at rest (pre-launch, landed) the ground's
+    reaction, C_BI·(0, 0, g); under the parachute the canopy drag over the
+    mass (body frame = ENU there, eq. 16). ``c`` is C_BI of eq. (6).
+    """
+    m = x[13]
+    if phase == L.POWERED or phase == L.COAST:
+        return ((diag[D_FAX] + diag[D_THRUST] + act[0]) / m, (diag[D_FAY] + act[1]) / m,
+                (diag[D_FAZ] + act[2]) / m)
+    if phase == L.DESCENT:
+        return diag[D_FAX] / m, diag[D_FAY] / m, diag[D_FAZ] / m
+    ax = dx[3] if phase == L.RAIL else 0.0
+    return ax + g * c[0, 2], g * c[1, 2], g * c[2, 2]
+
+
+@njit(cache=True)
+def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, out):
+    dx = np.empty(14)
+    diag = np.empty(N_DIAG)
+    c = np.empty((3, 3))
+    inertia = np.empty((3, 3))
+    for i in range(states.shape[0]):
+        x = states[i]
+        phase = phases[i]
+        prm = params[i]
+        tab = flight_tables(tables, i)
+        act = actuator_fm[i]
+        derivatives(t, x, phase, aux[i, A_CDA], prm, tab, deltas[i], act, dx, diag)
+        dcm_bi(x[6:10], c)
+        r = out[i]
+        r[_POS], r[_POS + 1], r[_POS + 2] = x[0], x[1], x[2]
+        r[_VEL_I], r[_VEL_I + 1], r[_VEL_I + 2] = body_to_inertial(c, x[3], x[4], x[5])
+        for k in range(3):
+            r[_VEL_B + k] = x[3 + k]
+            r[_OMEGA + k] = x[10 + k]
+            r[_OMEGA_DOT + k] = dx[10 + k]
+        for k in range(4):
+            r[_QUAT + k] = x[6 + k]
+        r[_ACC_I], r[_ACC_I + 1], r[_ACC_I + 2] = diag[D_AX], diag[D_AY], diag[D_AZ]
+        g = prm[L.P_GRAVITY]
+        r[_SF_B], r[_SF_B + 1], r[_SF_B + 2] = specific_force_body(phase, x, c, g, dx, diag, act)
+        m = x[13]
+        r[_MASS] = m
+        r[_XCG] = mass_properties(m, prm, inertia)
+        r[_XCG_RATE] = cg_rate(m, dx[13], prm)
+        r[_AGL] = x[2] - prm[L.P_Z_GROUND]
+        r[_P], r[_T], r[_RHO], r[_A] = atmosphere_at(tab.atmosphere, x[2])
+        wx, wy, wz = wind_at(x[2], prm, tab.atmosphere, tab.turb_grid, tab.turb_row)
+        r[_WIND], r[_WIND + 1], r[_WIND + 2] = wx, wy, wz
+        bwx, bwy, bwz = inertial_to_body(c, wx, wy, wz)
+        u, v, w = x[3] - bwx, x[4] - bwy, x[5] - bwz
+        vair = math.sqrt(u * u + v * v + w * w)
+        r[_AIRSPEED] = vair
+        r[_MACH] = vair / r[_A]
+        r[_QBAR] = 0.5 * r[_RHO] * vair * vair
+        r[_ALPHA] = math.nan if phase == L.DESCENT else math.atan2(math.sqrt(v * v + w * w), u)
+
+
+def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: np.ndarray,
+                 deltas: np.ndarray, actuator_fm: np.ndarray | None = None) -> PlantTruth:
+    """The truth of every flight of ``plant`` at time ``t``, computed in one compiled call.
+
+    Parameters
+    ----------
+    plant : Plant
+        The batch (:class:`gncsim.flight.plant.Plant`).
+    t : float
+        Time, s.
+    states, phases, aux : ndarray
+        The batch's state, phase and bookkeeping arrays (as :func:`gncsim.dynamics.kernel.advance` keeps them).
+    deltas : ndarray (N, nF)
+        Fin deflections being held, rad.
+    actuator_fm : ndarray (N, 6), optional
+        Actuator force and moment being held (body frame, about the CG); default zero.
+
+    Returns
+    -------
+    PlantTruth
+        Arrays over the batch; they do not alias the plant's arrays.
+
+    Examples
+    --------
+    >>> states, phases, aux, _ = plant.initial_state()            # doctest: +SKIP
+    >>> truth = truth_sample(plant, 0.0, states, phases, aux, np.zeros((plant.n, plant.n_fins)))  # doctest: +SKIP
+    >>> truth.specific_force_body[0]   # on the pad: g along body "up"   # doctest: +SKIP
+    """
+    n = states.shape[0]
+    if actuator_fm is None:
+        actuator_fm = np.zeros((n, 6))
+    deltas = np.ascontiguousarray(deltas, dtype=float)
+    if deltas.shape[1] < 1:
+        deltas = np.zeros((n, 1))
+    out = np.empty((n, _N_OUT))
+    _truth_batch(float(t), states, np.ascontiguousarray(phases, dtype=np.int64), aux, plant.params, plant.tables,
+                 deltas, np.ascontiguousarray(actuator_fm, dtype=float), out)
+
+    def cols(a, b):
+        return out[:, a:b].copy()
+
+    return PlantTruth(
+        t=float(t), state=states.copy(), phase=np.array(phases, copy=True),
+        position_enu=cols(_POS, _POS + 3), velocity_enu=cols(_VEL_I, _VEL_I + 3), velocity_body=cols(_VEL_B, _VEL_B + 3),
+        quaternion=cols(_QUAT, _QUAT + 4), omega_body=cols(_OMEGA, _OMEGA + 3),
+        omega_dot_body=cols(_OMEGA_DOT, _OMEGA_DOT + 3), accel_inertial=cols(_ACC_I, _ACC_I + 3),
+        specific_force_body=cols(_SF_B, _SF_B + 3), mass=out[:, _MASS].copy(), xcg=out[:, _XCG].copy(),
+        xcg_rate=out[:, _XCG_RATE].copy(), altitude_agl=out[:, _AGL].copy(), pressure=out[:, _P].copy(),
+        temperature=out[:, _T].copy(), density=out[:, _RHO].copy(), speed_of_sound=out[:, _A].copy(),
+        wind_enu=cols(_WIND, _WIND + 3), airspeed=out[:, _AIRSPEED].copy(), mach=out[:, _MACH].copy(),
+        dynamic_pressure=out[:, _QBAR].copy(), alpha=out[:, _ALPHA].copy(),
+    )
