@@ -1,4 +1,4 @@
-"""Events located inside a step: rail exit, apogee, parachute altitude trigger and landing.
+"""Events located inside a step: lift-off, rail exit, apogee, parachute altitude trigger and landing.
 
 Each event is the zero crossing of a scalar function of the state
 (:func:`event_value`). :func:`detect_event` tells whether one crossed during
@@ -11,12 +11,12 @@ from __future__ import annotations
 from numba import njit
 
 from . import layout as L
-from .bookkeeping import A_APOGEE, A_NEXT_CHUTE, A_PEND_IDX, A_RX, A_RY, A_RZ
+from .bookkeeping import A_APOGEE, A_LIFTOFF, A_NEXT_CHUTE, A_PEND_IDX, A_RX, A_RY, A_RZ
 from .frames import up_velocity
-from .motion import rk4_step
+from .motion import D_RAIL_ACCEL, derivatives, rk4_step
 
 __all__ = ["EVENT_NONE", "EVENT_RAIL", "EVENT_APOGEE", "EVENT_ALTITUDE", "EVENT_LANDING", "event_value",
-           "detect_event", "locate"]
+           "detect_event", "locate", "liftoff_in_step", "locate_liftoff"]
 
 EVENT_NONE, EVENT_RAIL, EVENT_APOGEE, EVENT_ALTITUDE, EVENT_LANDING = 0, 1, 2, 3, 4
 
@@ -91,6 +91,58 @@ def locate(kind, value, t, x, h, phase, cda, prm, aux, tab, delta, act, out, dia
         if abs(gm) < 1e-10 or hi - lo < 1e-10:
             break
         if (gm > 0.0) == (g_hi > 0.0):
+            hi, g_hi = hm, gm
+            if side == -1:
+                g_lo *= 0.5
+            side = -1
+        else:
+            lo, g_lo = hm, gm
+            if side == 1:
+                g_hi *= 0.5
+            side = 1
+    return hm
+
+
+@njit(cache=True)
+def liftoff_in_step(t, x, h, cda, prm, aux, tab, delta, act, x_new, diag0, dx, diag):
+    """Whether the rocket, held on the pad at the step start, lifts off inside the step.
+
+    Lift-off is the instant the along-rail force (thrust minus the weight
+    component and drag) first becomes positive. ``diag0`` holds the
+    diagnostics at the step start, ``x_new`` the state at its end.
+    """
+    if aux[A_LIFTOFF] == aux[A_LIFTOFF] or x[3] > 0.0 or not (diag0[D_RAIL_ACCEL] < 0.0):
+        return False
+    derivatives(t + h, x_new, L.RAIL, cda, prm, tab, delta, act, dx, diag)
+    return diag[D_RAIL_ACCEL] > 0.0
+
+
+@njit(cache=True)
+def locate_liftoff(t, x, h, cda, prm, tab, delta, act, out, diag0, dx, diag):
+    """Step size in (0, h] at which the held rocket's along-rail acceleration crosses zero (Illinois).
+
+    Leaves the state at that instant in ``out`` and returns the step size.
+    """
+    lo, hi = 0.0, h
+    g_lo = -1.0
+    rk4_step(t, x, h, L.RAIL, cda, prm, tab, delta, act, out, diag0)
+    derivatives(t + h, out, L.RAIL, cda, prm, tab, delta, act, dx, diag)
+    g_hi = diag[D_RAIL_ACCEL]
+    # the start value: the unclamped acceleration at the step start
+    derivatives(t, x, L.RAIL, cda, prm, tab, delta, act, dx, diag)
+    g_lo = diag[D_RAIL_ACCEL]
+    side = 0
+    hm = hi
+    for _ in range(80):
+        hm = (lo * g_hi - hi * g_lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
+        if hm <= lo or hm >= hi:
+            hm = 0.5 * (lo + hi)
+        rk4_step(t, x, hm, L.RAIL, cda, prm, tab, delta, act, out, diag0)
+        derivatives(t + hm, out, L.RAIL, cda, prm, tab, delta, act, dx, diag)
+        gm = diag[D_RAIL_ACCEL]
+        if abs(gm) < 1e-12 or hi - lo < 1e-12:
+            break
+        if gm > 0.0:
             hi, g_hi = hm, gm
             if side == -1:
                 g_lo *= 0.5

@@ -4,11 +4,12 @@
 tables (:func:`~gncsim.dynamics.tables.flight_tables`) and repeats, up to the
 target time, the named steps of one integration step:
 
+0. a watchdog on the number of steps, which ends a flight that stops advancing;
 1. the step end, clipped to the events whose time is known
    (:func:`~gncsim.dynamics.phases.step_end`);
 2. one RK4 step of eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5) (:func:`~gncsim.dynamics.motion.rk4_step`),
    with the forces of eq. (14), eq. (15) and eq. (16) by source (:mod:`gncsim.dynamics.forces`);
-3. event detection and location inside the step (:mod:`gncsim.dynamics.events`);
+3. event detection and location inside the step, lift-off included (:mod:`gncsim.dynamics.events`);
 4. running maxima (:func:`~gncsim.dynamics.record.update_maxima`);
 5. divergence checks and the phase machine of section III.B
    (:mod:`gncsim.dynamics.phases`);
@@ -24,17 +25,17 @@ import numpy as np
 from numba import njit
 
 from . import layout as L
-from .bookkeeping import (A_AFTER_T, A_APOGEE, A_CDA, A_DONE, A_LAST_LOG, A_NEXT_CHUTE, A_PEND_IDX, A_PEND_T,
-                          A_RX, A_RY, A_RZ, A_T, A_VZPREV, AUX_NAMES, N_AUX)
+from .bookkeeping import (A_AFTER_T, A_APOGEE, A_CDA, A_DONE, A_LAST_LOG, A_LIFTOFF, A_NEXT_CHUTE, A_PEND_IDX,
+                          A_PEND_T, A_RX, A_RY, A_RZ, A_STEPS, A_T, A_VZPREV, AUX_NAMES, N_AUX)
 from .environment import atmosphere_at, wind_at
-from .events import EVENT_NONE, EVENT_RAIL, detect_event, locate
+from .events import EVENT_NONE, EVENT_RAIL, detect_event, liftoff_in_step, locate, locate_liftoff
 from .forces import thrust_at
 from .frames import dcm_bi, quat_from_dcm_bi
 from .interpolation import interp1, interp2
 from .mass import mass_properties
 from .motion import (D_A, D_AIRSPEED, D_ALPHA, D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_MACH, D_MAX, D_MAY,
                      D_MAZ, D_QBAR, D_RHO, D_THRUST, D_WX, D_WY, D_WZ, D_XCG, N_DIAG, derivatives, rk4_step)
-from .phases import check_failure, step_end, transitions
+from .phases import FAILURE_STALLED, check_failure, max_steps, step_end, transitions
 from .record import log_row, update_maxima
 from .tables import flight_tables
 
@@ -42,7 +43,7 @@ __all__ = [
     "advance", "derivatives", "rk4_step", "interp1", "interp2", "dcm_bi", "quat_from_dcm_bi", "mass_properties",
     "wind_at", "atmosphere_at", "thrust_at", "flight_tables", "AUX_NAMES", "N_AUX", "N_DIAG",
     "A_T", "A_APOGEE", "A_NEXT_CHUTE", "A_PEND_IDX", "A_PEND_T", "A_AFTER_T", "A_CDA", "A_RX", "A_RY", "A_RZ",
-    "A_LAST_LOG", "A_VZPREV", "A_DONE",
+    "A_LAST_LOG", "A_VZPREV", "A_STEPS", "A_DONE", "A_LIFTOFF", "FAILURE_STALLED",
     "D_MACH", "D_ALPHA", "D_QBAR", "D_THRUST", "D_FAX", "D_FAY", "D_FAZ", "D_MAX", "D_MAY", "D_MAZ", "D_AX", "D_AY",
     "D_AZ", "D_AIRSPEED", "D_WX", "D_WY", "D_WZ", "D_RHO", "D_A", "D_XCG",
 ]
@@ -56,6 +57,7 @@ def _advance_flight(i, t_target, x, phase, aux, ev, prm, tab, delta, act, log, l
     t = aux[A_T]
     t_burn = prm[L.P_T_IGNITION] + prm[L.P_BURN_TIME]
     motor = tab.motor
+    steps_limit = max_steps(prm)
     while t < t_target - 1e-12:
         h = step_end(t, t_target, phase, prm, aux, motor, t_burn) - t
         if h <= 0.0:
@@ -69,17 +71,29 @@ def _advance_flight(i, t_target, x, phase, aux, ev, prm, tab, delta, act, log, l
         kind, value = detect_event(phase, x, x_new, prm, aux)
         if kind != EVENT_NONE:
             h = locate(kind, value, t, x, h, phase, cda, prm, aux, tab, delta, act, x_new, diag_tmp)
+        lifted = False
+        if phase == L.RAIL and kind == EVENT_NONE and liftoff_in_step(t, x, h, cda, prm, aux, tab, delta, act,
+                                                                       x_new, diag0, x_evt, diag_tmp):
+            h = locate_liftoff(t, x, h, cda, prm, tab, delta, act, x_new, diag_tmp, x_evt, diag_tmp)
+            lifted = True
         t_new = t + h
         sp = update_maxima(ev, phase, diag0, x_new, t_new)
         x[:] = x_new
         t = t_new
+        if lifted:
+            aux[A_LIFTOFF] = t
+        aux[A_STEPS] += 1.0
         phase, failed = check_failure(x, phase, aux, diag0, ev)
+        if not failed and aux[A_STEPS] > steps_limit:
+            phase = L.FAILED
+            ev[L.E_FAILURE] = FAILURE_STALLED
+            failed = True
         mach = 0.0
         if kind == EVENT_RAIL:
             derivatives(t, x, phase, aux[A_CDA], prm, tab, delta, act, x_evt, diag_tmp)
             mach = diag_tmp[D_MACH]
         phase, logged = transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev)
-        logged = logged or failed or kind != EVENT_NONE
+        logged = logged or failed or lifted or kind != EVENT_NONE
         if do_log and (logged or t - aux[A_LAST_LOG] >= log_interval - 1e-12
                        or phase == L.LANDED or phase == L.FAILED):
             dphase = phase

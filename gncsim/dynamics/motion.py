@@ -22,13 +22,14 @@ from .mass import mass_flow, mass_properties
 __all__ = [
     "derivatives", "rk4_step", "N_DIAG", "D_MACH", "D_ALPHA", "D_QBAR", "D_THRUST", "D_FAX", "D_FAY", "D_FAZ",
     "D_MAX", "D_MAY", "D_MAZ", "D_AX", "D_AY", "D_AZ", "D_AIRSPEED", "D_WX", "D_WY", "D_WZ", "D_RHO", "D_A",
-    "D_XCG",
+    "D_XCG", "D_RAIL_ACCEL",
 ]
 
 #: Diagnostics returned by :func:`derivatives` (one float each).
-N_DIAG = 20
+#: ``D_RAIL_ACCEL`` is the along-rail acceleration before the pad holds the rocket (rail phase only).
+N_DIAG = 21
 (D_MACH, D_ALPHA, D_QBAR, D_THRUST, D_FAX, D_FAY, D_FAZ, D_MAX, D_MAY, D_MAZ, D_AX, D_AY, D_AZ, D_AIRSPEED,
- D_WX, D_WY, D_WZ, D_RHO, D_A, D_XCG) = range(N_DIAG)
+ D_WX, D_WY, D_WZ, D_RHO, D_A, D_XCG, D_RAIL_ACCEL) = range(N_DIAG)
 
 
 @njit(cache=True)
@@ -77,6 +78,8 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
         Flight phase (layout.PHASE_NAMES). The rail phase keeps the attitude
         and applies only the body-x force; the descent phase is the 3-DOF
         parachute model of eq. (16); pre-launch, landed and failed do not move.
+        Thrust acts in the rail and powered phases only (the powered phase
+        ends at the burnout instant).
     cda : float
         Drag area of the open parachute, m² (descent phase).
     prm : ndarray (N_PARAMS,)
@@ -131,7 +134,9 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
     diag[D_MACH], diag[D_ALPHA], diag[D_QBAR], diag[D_AIRSPEED] = mach, alpha, qbar, vair
 
     # ---------------------------------------------------------- eq. (14) and (15), by source
-    thrust = thrust_at(t, prm, tab.motor)
+    # thrust only before burnout: the coast phase starts at the burnout instant, so no RK4 stage
+    # of a step after burnout samples the curve's last point
+    thrust = thrust_at(t, prm, tab.motor) if phase == L.RAIL or phase == L.POWERED else 0.0
     diag[D_THRUST] = thrust
     fax, fay, faz, max_, may, maz = aero_forces(prm, tab.aero, tab.fins, delta, u, v, w, vair, vperp, alpha,
                                                 mach, qbar, rho, a_snd, xcg, x[10], x[11], x[12], thrust > 0.0)
@@ -151,6 +156,7 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
     if phase == L.RAIL:
         # attitude held to the rail, body-x force only
         ax = fx / m
+        diag[D_RAIL_ACCEL] = ax
         if x[3] <= 0.0 and ax < 0.0:
             ax = 0.0
         dx[3] = ax

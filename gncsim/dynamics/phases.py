@@ -21,9 +21,26 @@ from .forces import next_thrust_breakpoint
 from .frames import body_to_inertial, dcm_bi
 from .motion import D_ALPHA, D_AIRSPEED
 
-__all__ = ["step_end", "arm_next_chute", "check_failure", "transitions"]
+__all__ = ["step_end", "arm_next_chute", "check_failure", "transitions", "FAILURE_STALLED", "max_steps"]
 
 _INF = 1.0e300
+
+#: ``failure`` event value of a flight stopped by the step-count watchdog.
+FAILURE_STALLED = 4
+L.FAILURE_REASONS.setdefault(FAILURE_STALLED, "integrator stalled: step limit reached before the time limit")
+
+
+@njit(cache=True, inline="always")
+def max_steps(prm):
+    """Steps a flight may take before the watchdog stops it: four times ``t_max`` over the smaller step, plus 10⁵.
+
+    Event location, thrust-curve points and parachute events add steps, but
+    far fewer than this; a flight that needs more is not advancing in time.
+    """
+    h = prm[L.P_DT]
+    if prm[L.P_DT_DESCENT] < h:
+        h = prm[L.P_DT_DESCENT]
+    return 4.0 * prm[L.P_T_MAX] / h + 1.0e5
 
 
 @njit(cache=True, inline="always")
@@ -159,8 +176,11 @@ def transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev):
         ev[L.E_APOGEE_Y] = x[1]
         if prm[L.P_STOP_AT_APOGEE] > 0.0:
             phase = L.LANDED
-    if kind == EVENT_ALTITUDE or kind == EVENT_APOGEE:
+    if kind == EVENT_APOGEE:
         arm_next_chute(t, x, prm, aux, ev)
+    if kind == EVENT_ALTITUDE:
+        # the located instant is the trigger, whichever side of the threshold round-off left the state
+        _fire_chute(int(aux[A_NEXT_CHUTE]), t, prm, aux, ev)
     if aux[A_AFTER_T] < _INF and t >= aux[A_AFTER_T] - 1e-12:
         _fire_chute(int(aux[A_NEXT_CHUTE]), t, prm, aux, ev)
         logged = True

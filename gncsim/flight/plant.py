@@ -422,6 +422,7 @@ class Plant:
         aux[:, K.A_AFTER_T] = 1e300
         aux[:, K.A_RX:K.A_RZ + 1] = states[:, 0:3]
         aux[:, K.A_LAST_LOG] = -np.inf
+        aux[:, K.A_LIFTOFF] = np.nan
         events = np.full((n, L.N_EVENTS), np.nan)
         events[:, L.E_FAILURE] = 0.0
         return states, phases, aux, events

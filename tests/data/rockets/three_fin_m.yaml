@@ -1,0 +1,67 @@
+# A three-fin rocket on the Cesaroni M1670: Calisto with one fin less and the main at 457.2 m (1500 ft).
+# It is the second rocket of the parachute-trigger sweep (tests/dynamics/test_events.py).
+name: Three-fin M
+description: >
+  Cesaroni Pro75 M1670, von Karman nose, three canted fins, drogue at apogee and
+  main at 457.2 m. Drag from the published Cd(Mach) curve.
+
+body:
+  diameter: 0.127
+  nose: {shape: von_karman, length: 0.55829}
+  tube_length: 1.914366          # boat tail starts at station 2.472656
+  tail: {length: 0.060, aft_diameter: 0.087}
+
+fins:
+  - name: fins
+    count: 3
+    root_chord: 0.120
+    tip_chord: 0.060
+    span: 0.110
+    sweep_length: 0.060          # trailing edge square to the body
+    thickness: 0.0108            # NACA 0012 at the mean chord (0.09 m)
+    profile: airfoil
+    station: 2.32756             # root leading edge
+    cant_deg: 0.5
+
+mass:
+  wet:                           # at ignition (rocket + motor + propellant)
+    mass: 19.196912
+    cg: 1.498798
+    inertia: [0.037942, 9.379959, 9.379959]   # [roll, pitch, yaw] about the CG, kg m^2
+  dry:                           # at burnout
+    mass: 16.241
+    cg: 1.382825
+    inertia: [0.036, 7.864455, 7.864455]
+
+motor:
+  file: ../../../rockets/data/Cesaroni_M1670.eng
+  propellant_mass: 2.955912
+  propellant_station: 2.136
+  nozzle_station: 2.533
+
+parachutes:
+  - name: drogue
+    cd_area: 1.0
+    trigger: apogee
+    delay: 1.5
+  - name: main
+    cd_area: 10.0
+    trigger: {altitude: 457.2}
+    delay: 1.5
+
+environment:
+  site: {latitude: 32.990254, longitude: -106.974998, elevation: 1400, date: 2019-06-20T12:00:00Z}
+  rail: {length: 5.2, elevation_deg: 85, azimuth_deg: 0, button_station: 1.1962}
+  atmosphere: {model: isa}
+  # The reference run uses the WGS-84 gravity at the pad (1400 m ASL, 33 deg N).
+  gravity: 9.79133
+
+aero:
+  source: estimator
+  drag_curve:
+    power_off: ../../../rockets/data/calisto_power_off_drag.csv
+    power_on: ../../../rockets/data/calisto_power_on_drag.csv
+
+simulation:
+  dt: 0.01
+  dt_descent: 0.05
