@@ -41,10 +41,13 @@ def update_maxima(ev, phase, diag0, x_new, t_new):
 
 
 @njit(cache=True)
-def log_row(log, n, t, x, phase, prm, diag):
+def log_row(log, n, t, x, phase, prm, diag, three_dof):
     """Write row ``n`` of one flight's ``log`` (layout ``LOG_COLUMNS``); returns the rows used.
 
     The ENU velocity is C_BIᵀ v_B (eq. (2) and eq. (6)). Nothing is written once the buffer is full.
+    With ``three_dof`` (under a parachute, eq. (16)) the columns the point-mass
+    descent does not define are NaN: attitude, body rates, body-frame
+    velocity, angle of attack, aerodynamic moments and the CG station.
     """
     if n >= log.shape[0]:
         return n
@@ -75,4 +78,9 @@ def log_row(log, n, t, x, phase, prm, diag):
     r[L.L_WIND_EAST_MPS], r[L.L_WIND_NORTH_MPS], r[L.L_WIND_UP_MPS] = diag[D_WX], diag[D_WY], diag[D_WZ]
     r[L.L_DENSITY_KGPM3] = diag[D_RHO]
     r[L.L_SPEED_OF_SOUND_MPS] = diag[D_A]
+    if three_dof:
+        for col in (L.L_U_BODY_MPS, L.L_V_BODY_MPS, L.L_W_BODY_MPS, L.L_Q0, L.L_Q1, L.L_Q2, L.L_Q3, L.L_P_RADPS,
+                    L.L_Q_RADPS, L.L_R_RADPS, L.L_XCG_M, L.L_ALPHA_DEG, L.L_AERO_MX_NM, L.L_AERO_MY_NM,
+                    L.L_AERO_MZ_NM):
+            r[col] = math.nan
     return n + 1

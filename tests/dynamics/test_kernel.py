@@ -128,7 +128,9 @@ def test_torque_free_spin_conserves_angular_momentum_and_energy(calisto_model):
 def test_quaternion_norm_stays_one_over_a_flight(calisto_result):
     log = calisto_result.flight_log()
     n = np.sqrt(log["q0"] ** 2 + log["q1"] ** 2 + log["q2"] ** 2 + log["q3"] ** 2)
-    assert np.max(abs(n - 1)) < 1e-12
+    six_dof = log["phase"] < L.DESCENT
+    assert six_dof.sum() > 100
+    assert np.max(abs(n[six_dof] - 1)) < 1e-12
 
 
 def test_mass_at_burnout_is_dry_mass_eq1(calisto_result, calisto_model):

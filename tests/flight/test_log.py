@@ -42,3 +42,26 @@ def test_csv_and_parquet_round_trip(calisto_result, tmp_path):
     assert table.num_rows == len(log)
     np.testing.assert_array_equal(table.column("time_s").to_numpy(), log["time_s"])
     assert set(table.column("phase_name").to_pylist()) == {"rail", "powered", "coast", "descent", "landed"}
+
+
+UNDEFINED_UNDER_CANOPY = ("q0", "q1", "q2", "q3", "p_radps", "q_radps", "r_radps", "xcg_m", "alpha_deg",
+                          "u_body_mps", "v_body_mps", "w_body_mps", "aero_mx_nm", "aero_my_nm", "aero_mz_nm")
+
+
+@pytest.mark.parametrize("column", UNDEFINED_UNDER_CANOPY)
+def test_columns_the_point_mass_descent_does_not_define_are_nan_under_canopy(calisto_result, column):
+    log = calisto_result.flight_log()
+    descent = log["phase"] >= L.DESCENT
+    assert descent.sum() > 100
+    assert np.all(np.isnan(log[column][descent]))
+    assert np.all(np.isfinite(log[column][~descent]))
+
+
+def test_plots_skip_the_nan_of_the_descent(calisto_result, tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from gncsim.analysis.plots import plot_flight
+
+    plot_flight(calisto_result.flight_log(), tmp_path)
+    assert len(list(tmp_path.glob("*.png"))) >= 5
