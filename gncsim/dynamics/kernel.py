@@ -99,6 +99,8 @@ def _advance_flight(i, t_target, x, phase, aux, ev, prm, tab, delta, act, log, l
             dphase = phase
             if phase == L.LANDED or phase == L.FAILED:
                 dphase = L.DESCENT if aux[A_CDA] > 0.0 else L.COAST
+            elif phase == L.COAST and t == ev[L.E_BURNOUT_TIME]:
+                dphase = L.POWERED  # the burnout row shows the thrust just before burnout
             derivatives(t, x, dphase, aux[A_CDA], prm, tab, delta, act, x_evt, diag_tmp)
             log_n[i] = log_row(log, log_n[i], t, x, phase, prm, diag_tmp, dphase == L.DESCENT)
             aux[A_LAST_LOG] = t
