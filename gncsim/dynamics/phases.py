@@ -83,7 +83,7 @@ def _fire_chute(k, t, prm, aux, ev):
     aux[A_AFTER_T] = _INF
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def arm_next_chute(t, x, prm, aux, ev):
     """Arm parachute ``next_chute``: fire its trigger now if its condition already holds."""
     k = int(aux[A_NEXT_CHUTE])
@@ -122,7 +122,7 @@ def check_failure(x, phase, aux, diag0, ev):
     return phase, False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _open_chute(t, x, phase, prm, aux, ev):
     """Open the pending parachute: on the first one the attitude and rates are dropped (section III.B)."""
     k = int(aux[A_PEND_IDX])
@@ -141,7 +141,7 @@ def _open_chute(t, x, phase, prm, aux, ev):
     return phase
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev):
     """Phase after a step that ended at ``t`` in state ``x`` with event ``kind``; records the events.
 
