@@ -71,9 +71,11 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
     log_n = np.zeros(n, dtype=np.int64)
     t_stop = float(np.max(plant.params[:, L.param_index("t_max")])) if t_end is None else float(t_end)
 
+    tables = plant.tables
+
     def run_to(t_target):
-        return K.advance(t_target, states, phases, aux, events, plant.params, plant.aero, plant.fins, plant.motor,
-                         plant.env, plant.turb, deltas, logbuf, log_n, float(log_interval))
+        return K.advance(t_target, states, phases, aux, events, plant.params, tables, deltas, actuator_fm,
+                         logbuf, log_n, float(log_interval))
 
     if software.is_passive:
         run_to(t_stop)
