@@ -59,6 +59,7 @@ def fly(
     as_json: bool = typer.Option(False, "--json", help="Print the summary as one JSON object on stdout."),
     plots: bool = typer.Option(False, "--plots", help="Write PNG plots: altitude, speed and Mach, attitude, 3-D trajectory, ground track."),
     no_log: bool = typer.Option(False, "--no-log", help="Do not write the time-history log."),
+    kml: bool = typer.Option(False, "--kml", help="Write flight.kml (trajectory, events, landing) for Google Earth."),
 ) -> None:
     """Simulate one flight from ignition to landing and report it."""
     from .errors import GncsimInputError
@@ -77,8 +78,12 @@ def fly(
     summary = result.summary()
     out_dir = out if out is not None else Path("flights") / rocket.stem
     written = []
-    if not no_log or plots:
+    if not no_log or plots or kml:
         out_dir.mkdir(parents=True, exist_ok=True)
+        from .provenance import file_record, write_provenance
+
+        write_provenance(out_dir, "fly", [file_record("rocket", rocket, keep_text=True)],
+                         seed=model.environment.wind.seed)
     if not no_log:
         flog = result.flight_log()
         written.append(flog.to_csv(out_dir / "log.csv"))
@@ -89,6 +94,11 @@ def fly(
         from .analysis.plots import plot_flight
 
         written.extend(plot_flight(result.flight_log(), out_dir, title=model.rocket.name))
+    if kml:
+        from .report.kml import write_flight_kml
+
+        written.append(write_flight_kml(out_dir / "flight.kml", result.flight_log(), summary, model.environment.site,
+                                        name=model.rocket.name, ignition_time_s=model.rocket.ignition_time))
     if as_json:
         _print_json(summary)
     else:
@@ -217,6 +227,12 @@ def compare(
     out_dir.mkdir(parents=True, exist_ok=True)
     png = plot_comparison(result, measured, out_dir / "comparison.png", title=f"{model.rocket.name} vs {log.name}",
                           time_offset_s=time_offset)
+    from .provenance import file_record, write_provenance
+
+    (out_dir / "comparison.json").write_text(json.dumps(cmp.to_dict(), default=_json_default, indent=2) + "\n")
+    write_provenance(out_dir, "compare", [file_record("rocket", rocket, keep_text=True),
+                                          file_record("measured log", log, keep_text=False)],
+                     seed=model.environment.wind.seed)
     if as_json:
         _print_json({**cmp.to_dict(), "plot": str(png)})
     else:
@@ -240,6 +256,7 @@ def montecarlo(
     resume: Optional[Path] = typer.Option(None, "--resume", help="Continue an interrupted run in this folder."),
     require: List[str] = typer.Option([], "--require", help="A requirement such as 'apogee_m.p05 > 3000' (repeatable)."),
     no_plots: bool = typer.Option(False, "--no-plots", help="Skip the dispersion plots."),
+    kml: bool = typer.Option(False, "--kml", help="Write montecarlo.kml (landing points and ellipses, trajectories)."),
 ) -> None:
     """Monte Carlo dispersion analysis with Latin Hypercube sampling (paper section VII)."""
     from .errors import GncsimInputError
@@ -248,7 +265,7 @@ def montecarlo(
         from .dispersion.commands import montecarlo_command
 
         code = montecarlo_command(file, n, seed=seed, out=out, json_output=as_json, workers=workers, dask=dask,
-                                  resume=resume, require=require, plots=not no_plots)
+                                  resume=resume, require=require, plots=not no_plots, kml=kml)
     except GncsimInputError as exc:
         _fail_input(exc)
     raise typer.Exit(code)
@@ -273,6 +290,27 @@ def sweep(
     except GncsimInputError as exc:
         _fail_input(exc)
     raise typer.Exit(code)
+
+
+@app.command()
+def report(
+    dirs: List[Path] = typer.Argument(..., help="Output folders of fly, montecarlo, sweep or compare (one section each)."),
+    output: Path = typer.Option(Path("report.html"), "-o", "--output", help="The HTML file to write."),
+    title: Optional[str] = typer.Option(None, "--title", help="Title of the report (default: the rockets and kinds)."),
+    pdf: bool = typer.Option(False, "--pdf", help="Also print it to PDF (same name, .pdf) with headless Chromium."),
+    kml: bool = typer.Option(False, "--kml", help="Also write the trajectories, events and landing ellipses as KML."),
+) -> None:
+    """Write one self-contained HTML report (figures and styles embedded, opens offline) from output folders."""
+    from .errors import GncsimInputError
+
+    try:
+        from .report import report_command
+
+        written = report_command(dirs, output, title=title, pdf=pdf, kml=kml)
+    except GncsimInputError as exc:
+        _fail_input(exc)
+    for p in written:
+        typer.echo(f"wrote {p}")
 
 
 @app.command()

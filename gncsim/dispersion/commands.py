@@ -76,7 +76,28 @@ def montecarlo_outputs(run, *, plots: bool = True) -> dict:
             values, seeds = design(run.study, run.n, run.seed)
             logs = fly_logged(run.study, subset, values[subset], seeds[subset])
             plot_trajectories(logs, run.directory / "trajectories.png", title=run.study.loaded.config.name)
+            _write_trajectories(run.directory / "trajectories.parquet", logs)
     return summary
+
+
+def _write_trajectories(path: Path, logs: dict, step_s: float = 0.5) -> Path:
+    """The plotted samples' trajectories (about one point per ``step_s``), for the report and KML."""
+    import pyarrow.parquet as pq
+
+    from .store import columns_to_table
+
+    names = ("time_s", "x_east_m", "y_north_m", "z_asl_m", "altitude_agl_m")
+    parts = {k: [] for k in ("sample", *names)}
+    for sample, log in sorted(logs.items()):
+        t = log["time_s"]
+        keep = np.unique(np.concatenate([np.searchsorted(t, np.arange(t[0], t[-1], step_s)), [len(t) - 1]]))
+        parts["sample"].append(np.full(keep.size, int(sample), dtype=np.int64))
+        for k in names:
+            parts[k].append(log[k][keep])
+    table = columns_to_table({k: np.concatenate(v) for k, v in parts.items()})
+    pq.write_table(table, path.with_suffix(".tmp"))
+    path.with_suffix(".tmp").replace(path)
+    return path
 
 
 def _print_summary(summary: dict, console) -> None:
@@ -108,12 +129,22 @@ def _print_summary(summary: dict, console) -> None:
             console.print(f"[yellow]{count} failed:[/yellow] {reason}")
 
 
+def _write_run_provenance(run, file) -> None:
+    """``provenance.json`` of a Monte Carlo run: the files, with the rocket file's text, and the seed."""
+    from ..provenance import file_record, write_provenance
+
+    files = [file_record("rocket", run.study.loaded.path, keep_text=True)]
+    if Path(file).resolve() != Path(run.study.loaded.path).resolve():
+        files.insert(0, file_record("montecarlo", file, keep_text=True))
+    write_provenance(run.directory, "montecarlo", files, seed=run.seed)
+
+
 def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | None = None,
                        out: str | Path | None = None, json_output: bool = False, workers: int | None = None,
                        dask: str | None = None, resume: str | Path | None = None, require=(),
-                       plots: bool = True, progress: bool | None = None) -> int:
+                       plots: bool = True, progress: bool | None = None, kml: bool = False) -> int:
     """``gncsim montecarlo FILE --n N [--seed S] [--out DIR] [--json] [--workers N] [--dask ADDRESS|local]
-    [--resume DIR] [--require EXPR]...``
+    [--resume DIR] [--require EXPR]... [--kml]``
 
     Returns
     -------
@@ -138,6 +169,16 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
     if results:
         summary["requirements"] = [{"requirement": r.requirement.text, "value": r.value, "passed": r.passed,
                                     "margin": r.margin} for r in results]
+        ResultStore.open(run.directory).write_json("summary.json", _clean(summary))
+    _write_run_provenance(run, file)
+    if kml:
+        from ..report.kml import write_montecarlo_kml
+        from ..report.sources import read_trajectories
+
+        ok = run.column("status") == "ok"
+        write_montecarlo_kml(run.directory / "montecarlo.kml", summary, run.study.model.environment.site,
+                             run.column("landing_east_m")[ok], run.column("landing_north_m")[ok],
+                             read_trajectories(run.directory), name=run.study.loaded.config.name)
     if json_output:
         sys.stdout.write(json.dumps(_clean(summary)) + "\n")
     else:
@@ -186,6 +227,9 @@ def sweep_command(file: str | Path, params, *, json_output: bool = False, out: s
                       "n_failed": sum(p["status"] != "ok" for p in points), "points": points,
                       "directory": str(out)})
     (out / "sweep.json").write_text(json.dumps(payload, indent=2))
+    from ..provenance import file_record, write_provenance
+
+    write_provenance(out, "sweep", [file_record("rocket", file, keep_text=True)])
     from ..analysis.dispersion_plots import plot_sweep
 
     plot_sweep(result, out / "sweep.png")
