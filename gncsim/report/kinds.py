@@ -129,7 +129,7 @@ def _png(path: Path, caption: str) -> Figure:
 
 # ------------------------------------------------------------------------------------------ flight
 def _is_flight(path: Path) -> bool:
-    return (path / "summary.json").is_file() and not (path / "manifest.json").exists()
+    return (path / "summary.json").is_file() and not _is_montecarlo(path)
 
 
 def _read_log(path: Path):
@@ -191,7 +191,7 @@ def _flight_loader(folder):
 
 # -------------------------------------------------------------------------------------- Monte Carlo
 def _is_montecarlo(path: Path) -> bool:
-    return (path / "manifest.json").is_file()
+    return any((path / name).exists() for name in ("manifest.json", "results.parquet", "parts"))
 
 
 def _distribution_text(spec: dict) -> str:
