@@ -18,7 +18,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 __all__ = ["Interval", "Distribution", "Uniform", "Gaussian", "Fixed"]
 
@@ -132,6 +131,8 @@ class Gaussian(Distribution):
 
     def ppf(self, u):
         u = np.asarray(u, dtype=float)
+        from scipy import stats  # here, not at import: the registry of names is read without scipy.stats
+
         return self.mean + self.sigma * stats.norm.ppf(u)
 
     def check(self, interval, quantity):

@@ -18,7 +18,7 @@ The loaders read only the files the commands write (``summary.json``,
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
@@ -132,11 +132,25 @@ def _is_flight(path: Path) -> bool:
     return (path / "summary.json").is_file() and not _is_montecarlo(path)
 
 
+def _columns(table) -> dict:
+    """A pyarrow table as numpy columns (text as object arrays, without pyarrow's pandas shim)."""
+    import pyarrow as pa
+
+    out = {}
+    for name in table.column_names:
+        col = table.column(name)
+        if pa.types.is_string(col.type) or pa.types.is_large_string(col.type) or pa.types.is_dictionary(col.type):
+            out[name] = np.array([str(v) if v is not None else "" for v in col.to_pylist()], dtype=object)
+        else:
+            out[name] = col.to_numpy()
+    return out
+
+
 def _read_log(path: Path):
     for name in ("log.parquet", "log.csv"):
         if (path / name).exists():
             table = read_table(path / name, _LOG_COLUMNS)
-            return {c: table.column(c).to_numpy() for c in table.column_names if c != "phase_name"}
+            return {c: v for c, v in _columns(table).items() if c != "phase_name"}
     return None
 
 
@@ -216,7 +230,7 @@ def _load_montecarlo(folder: OutputFolder):
         raise GncsimInputError(f"unknown Monte Carlo run format {manifest['format']!r}", file=path / "manifest.json")
     summary = read_json(path / "summary.json", ("n", "n_failed", "seed", "landing_ellipses", "apogee_m"))
     results = read_table(path / "results.parquet", ("sample", "status", "reason") + SUMMARY_KEYS)
-    cols = {c: results.column(c).to_numpy(zero_copy_only=False) for c in results.column_names}
+    cols = _columns(results)
     ok = cols["status"] == "ok"
     dispersion = []
     for name, spec in manifest["parameters"].items():

@@ -54,7 +54,7 @@ def read_table(path: Path, required: tuple[str, ...] = ()):
         else:
             import pyarrow.parquet as pq
 
-            table = pq.read_table(path)
+            table = pq.ParquetFile(path).read()  # not pq.read_table: that imports pyarrow.dataset and pandas
     except (pa.ArrowException, OSError) as exc:
         what = "CSV" if path.suffix == ".csv" else "Parquet"
         raise GncsimInputError(f"not a readable {what} table ({str(exc).splitlines()[0][:120]})", file=path) from None
