@@ -155,3 +155,26 @@ def test_report_is_deterministic_but_for_its_date(folders, tmp_path):
         assert cli("report", folders["flight"], "-o", p).exit_code == 0
     strip = lambda s: re.sub(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\+00:00", "", s)  # noqa: E731
     assert strip(a.read_text()) == strip(b.read_text())
+
+
+def test_failed_samples_are_listed_with_their_reasons(tmp_path):
+    """CG spread past the CP: some samples tumble; the report lists exactly those, with the reason."""
+    import pyarrow.parquet as pq
+    from report_helpers import CALISTO
+
+    from gncsim.dispersion.commands import montecarlo_command
+
+    mc = tmp_path / "mc.yaml"
+    mc.write_text(f"rocket: {CALISTO}\ndispersions:\n  parameters:\n    wet_cg: {{uniform: [1.4, 2.3]}}\n"
+                  "    dry_cg: {uniform: [1.3, 2.3]}\n")
+    assert montecarlo_command(mc, 6, seed=1, out=tmp_path / "run", json_output=True, workers=1, plots=False,
+                              progress=False) == 0
+    res = pq.read_table(tmp_path / "run" / "results.parquet").to_pydict()
+    failed = [(s, r) for s, st, r in zip(res["sample"], res["status"], res["reason"]) if st != "ok"]
+    assert failed  # the case must exercise the table
+    out = tmp_path / "r.html"
+    assert cli("report", tmp_path / "run", "-o", out).exit_code == 0
+    html = _section(out.read_text(), "montecarlo")
+    rows = re.findall(r'<tr><td class="num">(\d+)</td><td>failed</td><td>([^<]+)</td></tr>', html)
+    assert [(int(s), r) for s, r in rows] == failed
+    assert f"{len(failed)} failed" in html
