@@ -1,8 +1,9 @@
 """Provenance of an output folder: what was run, on what, with which versions.
 
 Every command that writes an output folder (``fly``, ``montecarlo``,
-``sweep``, ``compare``) also writes ``provenance.json`` with
-:func:`write_provenance`, so that ``gncsim report`` can say how to reproduce
+``sweep``, ``compare``) also writes ``provenance-<command>.json`` with
+:func:`write_provenance` (one file per command, since ``fly`` and ``compare`` share
+``flights/<rocket>`` by default), so that ``gncsim report`` can say how to reproduce
 the result: the command line, the seed, the date, the machine, the gncsim and
 dependency versions, and the input files with their SHA-256 and (for the
 rocket and Monte Carlo files) their full text as it was when the command ran.
@@ -20,11 +21,9 @@ import socket
 import sys
 from pathlib import Path
 
-__all__ = ["PROVENANCE_FILE", "PROVENANCE_FORMAT", "DEPENDENCIES", "collect_provenance", "write_provenance",
+__all__ = ["provenance_path", "PROVENANCE_FORMAT", "DEPENDENCIES", "collect_provenance", "write_provenance",
            "file_record", "sha256_text"]
 
-#: Name of the file in an output folder.
-PROVENANCE_FILE = "provenance.json"
 PROVENANCE_FORMAT = "gncsim-provenance-1"
 #: Distributions whose versions are recorded.
 DEPENDENCIES = ("numpy", "scipy", "numba", "pydantic", "pyyaml", "pyarrow", "matplotlib", "jinja2", "typer",
@@ -44,6 +43,11 @@ def file_record(role: str, path: str | Path, *, keep_text: bool) -> dict:
     if keep_text:
         rec["text"] = data.decode("utf-8", errors="replace")
     return rec
+
+
+def provenance_path(out_dir: str | Path, command: str) -> Path:
+    """``out_dir/provenance-<command>.json``."""
+    return Path(out_dir) / f"provenance-{command}.json"
 
 
 def _versions() -> dict:
@@ -94,8 +98,8 @@ def collect_provenance(command: str, files: list[dict], *, seed=None, extra: dic
 
 def write_provenance(out_dir: str | Path, command: str, files: list[dict], *, seed=None,
                      extra: dict | None = None) -> Path:
-    """Write ``provenance.json`` into ``out_dir`` (atomically) and return its path."""
-    path = Path(out_dir) / PROVENANCE_FILE
+    """Write ``provenance-<command>.json`` into ``out_dir`` (atomically) and return its path."""
+    path = provenance_path(out_dir, command)
     record = collect_provenance(command, files, seed=seed, extra=extra)
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(record, indent=2, default=str) + "\n")

@@ -130,7 +130,7 @@ def _print_summary(summary: dict, console) -> None:
 
 
 def _write_run_provenance(run, file) -> None:
-    """``provenance.json`` of a Monte Carlo run: the files, with the rocket file's text, and the seed."""
+    """``provenance-montecarlo.json`` of a Monte Carlo run: the files, with the rocket file's text, and the seed."""
     from ..provenance import file_record, write_provenance
 
     files = [file_record("rocket", run.study.loaded.path, keep_text=True)]

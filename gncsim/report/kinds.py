@@ -11,7 +11,7 @@ template partial; nothing else changes.
 
 The loaders read only the files the commands write (``summary.json``,
 ``log.parquet``, ``manifest.json``, ``results.parquet``, ``sweep.json``,
-``comparison.json``, ``provenance.json``, the PNG plots) and raise
+``comparison.json``, ``provenance-<command>.json``, the PNG plots) and raise
 :class:`~gncsim.errors.GncsimInputError` for a missing or corrupt one.
 """
 
@@ -88,6 +88,8 @@ class SectionKind:
     ----------
     name : str
         Short name (``flight``); the partial is ``sections/<name>.html``.
+    command : str
+        The gncsim command that writes this output (its provenance is ``provenance-<command>.json``).
     claims : callable
         ``claims(path) -> bool``: whether the folder holds this kind of output.
     load : callable
@@ -95,6 +97,7 @@ class SectionKind:
     """
 
     name: str
+    command: str
     claims: Callable[[Path], bool]
     load: Callable[[OutputFolder], tuple]
 
@@ -326,10 +329,10 @@ def _load_comparison(folder: OutputFolder):
     return "Comparison with a measured flight", ctx, rocket_source(folder.provenance)
 
 
-register(SectionKind("flight", _is_flight, _flight_loader))
-register(SectionKind("montecarlo", _is_montecarlo, _load_montecarlo))
-register(SectionKind("sweep", _is_sweep, _load_sweep))
-register(SectionKind("comparison", _is_comparison, _load_comparison))
+register(SectionKind("flight", "fly", _is_flight, _flight_loader))
+register(SectionKind("montecarlo", "montecarlo", _is_montecarlo, _load_montecarlo))
+register(SectionKind("sweep", "sweep", _is_sweep, _load_sweep))
+register(SectionKind("comparison", "compare", _is_comparison, _load_comparison))
 
 
 def load_sections(directories) -> list[Section]:
@@ -349,8 +352,8 @@ def load_sections(directories) -> list[Section]:
         if not kinds:
             raise GncsimInputError("not a gncsim output folder (no summary.json, manifest.json, sweep.json or "
                                    "comparison.json)", file=path)
-        folder = OutputFolder(path, read_provenance(path))
         for kind in kinds:
+            folder = OutputFolder(path, read_provenance(path, kind.command))
             title, ctx, src = kind.load(folder)
             sections.append(Section(kind, folder, title, ctx, src))
     return sections

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import GncsimInputError
-from ..provenance import PROVENANCE_FILE, PROVENANCE_FORMAT, sha256_text
+from ..provenance import PROVENANCE_FORMAT, provenance_path, sha256_text
 
 __all__ = ["read_json", "read_table", "read_provenance", "read_trajectories", "TRAJECTORY_COLUMNS", "RocketSource",
            "rocket_source"]
@@ -80,13 +80,13 @@ def read_trajectories(directory: Path) -> dict | None:
     return out
 
 
-def read_provenance(directory: Path) -> dict | None:
-    """``provenance.json`` of an output folder, or None for a folder written before it existed."""
-    path = directory / PROVENANCE_FILE
+def read_provenance(directory: Path, command: str) -> dict | None:
+    """``provenance-<command>.json`` of an output folder, or None for a folder written before it existed."""
+    path = provenance_path(directory, command)
     if not path.exists():
         return None
     prov = read_json(path, ("format", "command", "files"))
-    if prov["format"] != PROVENANCE_FORMAT:
+    if prov["format"] != PROVENANCE_FORMAT or prov["command"] != command:
         raise GncsimInputError(f"unknown provenance format {prov['format']!r}", file=path)
     if not isinstance(prov["files"], list) or not all(isinstance(f, dict) and "role" in f for f in prov["files"]):
         raise GncsimInputError("'files' must be a list of file records", file=path)

@@ -13,11 +13,11 @@ from report_helpers import cli
 
 #: Files the report reads, by kind of folder (the flight log and the plots are optional, but read if present).
 READ_FILES = {
-    "flight": ["summary.json", "log.parquet", "provenance.json", "altitude.png"],
-    "montecarlo": ["manifest.json", "summary.json", "results.parquet", "trajectories.parquet", "provenance.json",
-                   "landing_dispersion.png"],
-    "sweep": ["sweep.json", "provenance.json", "sweep.png"],
-    "comparison": ["comparison.json", "provenance.json", "comparison.png"],
+    "flight": ["summary.json", "log.parquet", "provenance-fly.json", "altitude.png"],
+    "montecarlo": ["manifest.json", "summary.json", "results.parquet", "trajectories.parquet",
+                   "provenance-montecarlo.json", "landing_dispersion.png"],
+    "sweep": ["sweep.json", "provenance-sweep.json", "sweep.png"],
+    "comparison": ["comparison.json", "provenance-compare.json", "comparison.png"],
 }
 #: Files without which the folder cannot be reported.
 REQUIRED = {"flight": ["summary.json"], "montecarlo": ["manifest.json", "summary.json", "results.parquet"],
@@ -162,7 +162,7 @@ def test_pdf_without_chromium_writes_nothing(flight_dir, tmp_path, monkeypatch):
 def test_kml_without_rocket_file_is_refused(flight_dir, tmp_path):
     """An old folder with no provenance has no launch site: --kml says so (the HTML alone still works)."""
     d = _copy(flight_dir, tmp_path)
-    (d / "provenance.json").unlink()
+    (d / "provenance-fly.json").unlink()
     out = tmp_path / "report.html"
     _assert_refused(cli("report", d, "-o", out, "--kml"), "launch site", out)
     r = cli("report", d, "-o", out)

@@ -85,13 +85,13 @@ def test_every_plot_of_the_folders_is_embedded(full_report, folders):
 
 def test_provenance_section(full_report, folders):
     for d in folders.values():
-        prov = json.loads((d / "provenance.json").read_text())
+        prov = json.loads(next(d.glob("provenance-*.json")).read_text())
         assert prov["command_line"].startswith("gncsim ")
         assert prov["gncsim_version"] and prov["dependencies"]["numpy"]
         rocket = next(f for f in prov["files"] if f["role"] == "rocket")
         assert rocket["sha256"] == hashlib.sha256(Path(rocket["path"]).read_bytes()).hexdigest()
         assert rocket["sha256"] in full_report
-    mc = json.loads((folders["montecarlo"] / "provenance.json").read_text())
+    mc = json.loads((folders["montecarlo"] / "provenance-montecarlo.json").read_text())
     assert mc["seed"] == 3 and [f["role"] for f in mc["files"]] == ["montecarlo", "rocket"]
 
 
@@ -178,3 +178,23 @@ def test_failed_samples_are_listed_with_their_reasons(tmp_path):
     rows = re.findall(r'<tr><td class="num">(\d+)</td><td>failed</td><td>([^<]+)</td></tr>', html)
     assert [(int(s), r) for s, r in rows] == failed
     assert f"{len(failed)} failed" in html
+
+
+def test_fly_and_compare_in_one_folder_keep_their_own_provenance(tmp_path):
+    """Both default to flights/<rocket>: one folder, two sections, each with its own command line."""
+    from report_helpers import NDRT, NDRT_LOG
+
+    d = tmp_path / "flights" / "ndrt"
+    assert cli("fly", NDRT, "--out", d).exit_code == 0
+    assert cli("compare", NDRT, "--log", NDRT_LOG, "--preset", "ndrt_2020", "--out", d).exit_code == 0
+    out = tmp_path / "r.html"
+    assert cli("report", d, "-o", out).exit_code == 0
+    html = out.read_text()
+    kinds = re.findall(r'<section class="report-section kind-(\w+)"', html)
+    assert kinds == ["rocket", "flight", "comparison", "provenance"]
+    prov = _section(html, "provenance")
+    assert prov.count("<th scope=\"row\">command line</th>") == 2
+    # the fly record names the rocket file; the compare record the rocket file and the measured log
+    assert prov.count(">rocket file</th>") == 2 and prov.count(">measured log file</th>") == 1
+    assert json.loads((d / "provenance-fly.json").read_text())["command"] == "fly"
+    assert json.loads((d / "provenance-compare.json").read_text())["command"] == "compare"
