@@ -18,7 +18,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 from ..interval import Interval
 
@@ -89,6 +88,8 @@ class Gaussian(Distribution):
 
     def ppf(self, u):
         u = np.asarray(u, dtype=float)
+        from scipy import stats  # here, not at import: the registry of names is read without scipy.stats
+
         return self.mean + self.sigma * stats.norm.ppf(u)
 
     def check(self, interval, quantity):
