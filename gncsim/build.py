@@ -9,6 +9,7 @@ objects, and from there into a :class:`~gncsim.flight.plant.Plant`.
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from pathlib import Path
@@ -134,7 +135,8 @@ def datcom_source(loaded: LoadedRocket, geometry: RocketGeometry, moment_referen
     return datcom_tables(loaded, geometry, moment_reference)
 
 
-def build_aero(loaded: LoadedRocket, geometry: RocketGeometry, moment_reference: float | None = None) -> AeroTables:
+def build_aero(loaded: LoadedRocket, geometry: RocketGeometry, moment_reference: float | None = None,
+               cache: dict | None = None) -> AeroTables:
     """Aerodynamic tables from the estimator or DATCOM, with the user's drag curve overriding CA.
 
     DATCOM tables come from :func:`datcom_tables`: ``aero.tables`` when
@@ -152,7 +154,7 @@ def build_aero(loaded: LoadedRocket, geometry: RocketGeometry, moment_reference:
     if not isinstance(tables, AeroTables):
         raise loaded.error(f"aerodynamic source {cfg.source!r} returned {type(tables).__name__}, not AeroTables",
                            "aero", "source")
-    drag = _drag(loaded)
+    drag = _reuse(cache, ("drag",) + _section_key(loaded, cfg.drag_curve), lambda: _drag(loaded))
     if drag is not None:
         off, on = drag
         m = tables.mach
@@ -235,7 +237,8 @@ def sounding_model(loaded: LoadedRocket, site: Site) -> AtmosphereProfile:
     return load_sounding_csv(loaded.resolve(loaded.config.environment.atmosphere.file))
 
 
-def build_environment(loaded: LoadedRocket, geometry: RocketGeometry, nozzle_station: float) -> Environment:
+def build_environment(loaded: LoadedRocket, geometry: RocketGeometry, nozzle_station: float,
+                      cache: dict | None = None) -> Environment:
     """Atmosphere, wind, site and rail."""
     c = loaded.config
     env = c.environment
@@ -244,7 +247,8 @@ def build_environment(loaded: LoadedRocket, geometry: RocketGeometry, nozzle_sta
         make = ATMOSPHERE_MODELS.get(env.atmosphere.model)
     except RegistryError as exc:
         raise loaded.error(str(exc), "environment", "atmosphere", "model") from None
-    atmosphere = make(loaded, site)
+    atmosphere = _reuse(cache, ("atmosphere",) + _section_key(loaded, env.atmosphere, env.site),
+                        lambda: make(loaded, site))
     if not isinstance(atmosphere, AtmosphereProfile):
         raise loaded.error(f"atmosphere model {env.atmosphere.model!r} returned {type(atmosphere).__name__}, "
                            "not AtmosphereProfile", "environment", "atmosphere", "model")
@@ -270,16 +274,45 @@ def build_environment(loaded: LoadedRocket, geometry: RocketGeometry, nozzle_sta
                                                      math.radians(rail.azimuth_deg), rail.length), env.gravity)
 
 
-def build_model(loaded: LoadedRocket) -> FlightModel:
-    """All components of one flight from a validated rocket file."""
+def _reuse(cache: dict | None, key: tuple, make):
+    """``make()``, or the object ``cache`` holds for ``key`` (files read once per Monte Carlo run)."""
+    if cache is None:
+        return make()
+    if key not in cache:
+        cache[key] = make()
+    return cache[key]
+
+
+def _section_key(loaded: LoadedRocket, *sections) -> tuple:
+    return (str(loaded.base_dir),) + tuple(
+        json.dumps(x.model_dump(mode="json") if hasattr(x, "model_dump") else x, sort_keys=True) for x in sections)
+
+
+def build_model(loaded: LoadedRocket, cache: dict | None = None) -> FlightModel:
+    """All components of one flight from a validated rocket file.
+
+    Parameters
+    ----------
+    loaded : LoadedRocket
+        The validated rocket file.
+    cache : dict, optional
+        Reuse what depends only on unchanged sections of the file, built once: the thrust curve (the
+        ``motor`` section), the drag curves (``aero.drag_curve``) and the atmosphere (``environment.atmosphere``
+        and ``site``). A Monte Carlo run that disperses geometry passes one dict for all its samples, so each
+        sample rebuilds only its geometry and aerodynamic tables.
+
+    Returns
+    -------
+    FlightModel
+    """
     c = loaded.config
     geometry = build_geometry(c)
-    motor = build_motor(loaded)
+    motor = _reuse(cache, ("motor",) + _section_key(loaded, c.motor), lambda: build_motor(loaded))
     mass = build_mass(loaded)
     nozzle = c.motor.nozzle_station if c.motor.nozzle_station is not None else geometry.length
-    aero = build_aero(loaded, geometry, mass.dry_cg)
+    aero = build_aero(loaded, geometry, mass.dry_cg, cache=cache)
     rocket = Rocket(c.name, geometry, aero, motor, mass, build_parachutes(c), c.motor.ignition_time, nozzle)
-    environment = build_environment(loaded, geometry, nozzle)
+    environment = build_environment(loaded, geometry, nozzle, cache=cache)
     s = c.simulation
     settings = SimulationSettings(s.dt, s.dt_descent, s.max_time, s.stop == "apogee", s.log_interval)
     return FlightModel(rocket, environment, settings, source=str(loaded.path))

@@ -3,7 +3,7 @@
 The packages checked here are those whose public functions carry the numpydoc sections
 (``gncsim.analysis``, ``gncsim.environment`` and the two command functions of
 ``gncsim.dispersion``); the equation format is checked in every source and documentation file
-except the modules listed in ``BEING_REWRITTEN``.
+in every module, document and example.
 """
 
 from __future__ import annotations
@@ -17,14 +17,12 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-DOCUMENTED_PACKAGES = ("gncsim.analysis", "gncsim.environment")
+DOCUMENTED_PACKAGES = ("gncsim.analysis", "gncsim.environment", "gncsim.gnc", "gncsim.dispersion", "gncsim.config",
+                       "gncsim.aero.datcom")
 DOCUMENTED_FUNCTIONS = ("gncsim.dispersion.commands:montecarlo_command", "gncsim.dispersion.commands:sweep_command")
 DOCTEST_MODULES = ("gncsim.jsonsafe", "gncsim.console", "gncsim.analysis.plots", "gncsim.analysis.measured_log",
-                   "gncsim.analysis.compare", "gncsim.environment.atmosphere", "gncsim.environment.weather")
-#: Modules other work is rewriting at the time of writing; their equation references are checked once it lands.
-BEING_REWRITTEN = ("gncsim/dynamics/", "gncsim/flight/plant.py", "gncsim/flight/parameters.py",
-                   "gncsim/dispersion/parameters.py", "gncsim/dispersion/interdependence.py",
-                   "gncsim/config/schema.py", "gncsim/config/loader.py", "gncsim/aero/datcom/")
+                   "gncsim.analysis.compare", "gncsim.environment.atmosphere", "gncsim.environment.weather",
+                   "gncsim.registry", "gncsim.gnc.blocks", "gncsim.gnc.software", "gncsim.dispersion.sweep")
 
 
 def _exports():
@@ -83,9 +81,7 @@ BAD_EQUATION = re.compile(
 def _checked_files():
     for path in sorted([*ROOT.glob("gncsim/**/*.py"), *ROOT.glob("docs/*.md"), ROOT / "README.md",
                         *ROOT.glob("benchmarks/*.py"), *ROOT.glob("rockets/*.yaml")]):
-        rel = path.relative_to(ROOT).as_posix()
-        if not rel.startswith(BEING_REWRITTEN):
-            yield rel
+        yield path.relative_to(ROOT).as_posix()
 
 
 @pytest.mark.parametrize("rel", list(_checked_files()))

@@ -466,6 +466,18 @@ def inertia_tensor(inertia) -> "np.ndarray":
 def load_rocket_file(path: str | Path, check_files: bool = True) -> LoadedRocket:
     """Read, validate and check a rocket file.
 
+    Parameters
+    ----------
+    path : str or Path
+        The rocket file (YAML).
+    check_files : bool
+        Also check that the data files it names exist and can be read.
+
+    Returns
+    -------
+    LoadedRocket
+        The validated file with the line of every key.
+
     Raises
     ------
     GncsimInputError

@@ -5,13 +5,12 @@ indices in brackets. :func:`parse_path` reads one (its inverse is
 :func:`gncsim.config.loader.format_path`); :func:`field_type` looks the
 path up in the schema (:class:`~gncsim.config.schema.RocketFile`) and gives
 the field's type and the interval its constraints allow; :func:`value_at`,
-:func:`set_value_at` and :func:`without_paths` read, write and drop fields
+:func:`set_value_at` read and write fields
 of a validated file or of its ``model_dump()``.
 """
 
 from __future__ import annotations
 
-import copy
 import math
 import re
 import types
@@ -25,7 +24,7 @@ from ..interval import Interval
 from .loader import format_path
 from .schema import RocketFile
 
-__all__ = ["parse_path", "format_path", "field_type", "value_at", "set_value_at", "without_paths"]
+__all__ = ["parse_path", "format_path", "field_type", "value_at", "set_value_at"]
 
 _TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
 
@@ -168,19 +167,3 @@ def set_value_at(data: dict, path: tuple, value: Any) -> None:
     data[path[-1]] = value
 
 
-def without_paths(data: dict, paths) -> dict:
-    """A deep copy of a dict/list tree without the fields at ``paths`` (missing ones are skipped)."""
-    out = copy.deepcopy(data)
-    for path in paths:
-        node = out
-        try:
-            for key in path[:-1]:
-                node = node[key]
-            if isinstance(path[-1], int):
-                if isinstance(node, list) and path[-1] < len(node):
-                    node[path[-1]] = None
-            elif isinstance(node, dict):
-                node.pop(path[-1], None)
-        except (KeyError, IndexError, TypeError):
-            continue
-    return out

@@ -380,7 +380,14 @@ class SimulationConfig(_Strict):
 
 # ======================================================================== the file
 class RocketFile(_Strict):
-    """A gncsim rocket file."""
+    """A gncsim rocket file (``gncsim schema`` prints its JSON Schema).
+
+    Attributes
+    ----------
+    name : str
+        The rocket's name.
+    body, fins, mass, motor, parachutes, environment, aero, simulation
+        The sections; each field's description, unit and range are in the JSON Schema."""
 
     name: str = Field(description="Rocket name.")
     description: str = ""

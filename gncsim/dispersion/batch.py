@@ -1,18 +1,18 @@
 """One batch of samples through the batch-first core.
 
 :func:`evaluate_batch` turns sampled values into parameter rows (rebuilding
-the model from the edited rocket file for file parameters, see
-:mod:`.parameters`; row parameters go through the parameter table,
-:func:`gncsim.flight.parameters.apply_values`), groups the samples that share their tables into one
-:class:`~gncsim.flight.plant.Plant`, flies each group with one
-:func:`~gncsim.flight.simulation.simulate` call, and returns the results
-as columns. A sample that cannot be built or that fails in flight is
+the geometry and aerodynamic tables from the edited rocket file for file
+parameters, see :mod:`.parameters`; row parameters go through the parameter
+table, :func:`gncsim.flight.parameters.apply_values`), groups the samples that
+can share a plant (:meth:`~gncsim.flight.plant.Plant.batch_key`; each keeps its
+own row, table set and fin cant) into one :class:`~gncsim.flight.plant.Plant`,
+flies each group with one :func:`~gncsim.flight.simulation.simulate` call, and
+returns the results as columns. A sample that cannot be built or that fails in flight is
 recorded with its reason; it never stops the others.
 """
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import replace
 
@@ -21,33 +21,29 @@ from pydantic import ValidationError
 
 from ..build import build_model
 from ..config.loader import LoadedRocket, check_consistency
-from ..config.paths import set_value_at, without_paths
+from ..config.paths import set_value_at
 from ..config.schema import RocketFile
 from ..errors import GncsimInputError
 from ..flight.log import SUMMARY_KEYS, FlightLog
-from ..flight.parameters import apply_values, pack_params, row_only_paths
+from ..flight.parameters import apply_values, pack_params
 from ..flight.plant import Plant
 from ..flight.simulation import simulate
 
-__all__ = ["OUTCOME_KEYS", "evaluate_batch", "fly_logged", "table_key"]
+__all__ = ["OUTCOME_KEYS", "evaluate_batch", "fly_logged"]
 
 #: Numeric outcomes recorded for every sample (the ``fly --json`` keys plus a few more).
 OUTCOME_KEYS = SUMMARY_KEYS + ("max_dynamic_pressure_pa", "burnout_altitude_m", "apogee_east_m", "apogee_north_m",
                                "landing_vertical_speed_mps", "end_time_s")
 
-def table_key(cfg: RocketFile) -> str:
-    """What the shared tables (aerodynamics, thrust curve, atmosphere, turbulence shape) depend on.
 
-    The rocket file without the fields that reach only the parameter row
-    (:func:`gncsim.flight.parameters.row_only_paths`). Two samples with the same key can fly in one plant;
-    their other differences live in the parameter row.
+
+def _edited_model(study, edits: dict):
+    """The model of the rocket file with ``edits`` (path → value) applied.
+
+    Only what the edited fields reach is rebuilt: the thrust curve, the drag curves and the atmosphere come from
+    the study's cache (:func:`gncsim.build.build_model`), so a geometry sample costs its geometry and its
+    aerodynamic tables.
     """
-    d = without_paths(cfg.model_dump(mode="json"), row_only_paths())
-    return json.dumps(d, sort_keys=True)
-
-
-def _edited_model(study, edits: dict) -> tuple[object, str]:
-    """Model and table key of the rocket file with ``edits`` (path → value) applied."""
     data = study.loaded.config.model_dump()
     for path, value in edits.items():
         set_value_at(data, path, float(value))
@@ -58,25 +54,31 @@ def _edited_model(study, edits: dict) -> tuple[object, str]:
         raise GncsimInputError(f"{'.'.join(str(p) for p in err['loc'])}: {err['msg']}") from None
     loaded = LoadedRocket(cfg, study.loaded.path, study.loaded.lines)
     check_consistency(loaded, check_files=False)
-    return build_model(loaded), table_key(cfg)
+    return build_model(loaded, cache=study._cache.setdefault("components", {}))
 
 
 def _nominal(study):
     c = study._cache
-    if "template" not in c:
-        c["template"] = Plant.from_model(study.model, 1)
+    if "row" not in c:
         c["row"] = pack_params(study.model)
-        c["key"] = table_key(study.loaded.config)
-    return c["template"], c["row"], c["key"]
+        c["atmospheres"] = {}
+        c["key"] = Plant.batch_key(study.model, c["atmospheres"])
+    return c["row"], c["key"]
 
 
 def _prepare(study, values: np.ndarray, seeds: np.ndarray):
-    """Plants (one per table group) and per-sample failure reasons for a batch."""
-    template, row0, key0 = _nominal(study)
+    """Plants and per-sample failure reasons for a batch.
+
+    Samples whose models share what a plant shares (:meth:`Plant.batch_key`: thrust curve, atmosphere, table
+    grids, fin layout) fly in one plant, each with its own parameter row and, when its geometry was
+    dispersed, its own aerodynamic table set and fin cant (:meth:`Plant.from_models`).
+    """
+    row0, key0 = _nominal(study)
+    memo = study._cache["atmospheres"]
     m = values.shape[0]
     reasons = [""] * m
     rows = np.tile(row0, (m, 1))
-    groups: dict[str, tuple[object, list[int]]] = {key0: (template, [])}
+    groups: dict[tuple, list[tuple[int, object]]] = {}
     params = study.parameters
     file_cols = [j for j, p in enumerate(params) if p.parameter.kind == "file"]
     for i in range(m):
@@ -86,12 +88,12 @@ def _prepare(study, values: np.ndarray, seeds: np.ndarray):
             reasons[i] = (f"{bad[0]} = {values[i, j]:.6g} is outside its valid values "
                           f"({params[j].parameter.interval.describe()})")
             continue
-        key = key0
-        model_i = None
+        model_i, key = study.model, key0
         if file_cols:
             edits = {params[j].parameter.path: values[i, j] for j in file_cols}
             try:
-                model_i, key = _edited_model(study, edits)
+                model_i = _edited_model(study, edits)
+                key = Plant.batch_key(model_i, memo)
             except GncsimInputError as exc:
                 reasons[i] = f"rocket file with the sampled values is invalid: {exc.message}"
                 continue
@@ -100,18 +102,20 @@ def _prepare(study, values: np.ndarray, seeds: np.ndarray):
                 continue
             rows[i] = pack_params(model_i)
         row_values = {p.name: float(values[i, j]) for j, p in enumerate(params) if p.parameter.kind == "row"}
-        problem = apply_values(rows[i], row_values, study.model if model_i is None else model_i)
+        problem = apply_values(rows[i], row_values, model_i)
         if problem:
             reasons[i] = problem
             continue
-        if key not in groups:
-            groups[key] = (Plant.from_model(model_i, 1), [])
-        groups[key][1].append(i)
+        groups.setdefault(key, []).append((i, model_i))
     plants = []
-    for tmpl, members in groups.values():
-        if not members:
-            continue
-        plant = replace(tmpl, params=np.ascontiguousarray(rows[members]))
+    for entries in groups.values():
+        members = [i for i, _ in entries]
+        models = [mdl for _, mdl in entries]
+        if all(mdl is study.model for mdl in models):
+            plant = Plant.from_model(study.model, len(members), [int(s) for s in seeds[members]])
+        else:
+            plant = Plant.from_models(models, [int(s) for s in seeds[members]])
+        plant = replace(plant, params=np.ascontiguousarray(rows[members]))
         plant.draw_turbulence([int(s) for s in seeds[members]])
         plants.append((plant, members))
     return plants, reasons
@@ -126,9 +130,7 @@ def _fly(plant, members, out, reasons, log):
             return []
         results = []
         for k, i in enumerate(members):
-            single = replace(plant, params=plant.params[k:k + 1].copy(),
-                             turb=(plant.turb[0], plant.turb[1][k:k + 1].copy()))
-            results += _fly(single, [i], out, reasons, log)
+            results += _fly(plant.select([k]), [i], out, reasons, log)
         return results
     return [(res, k, i) for k, i in enumerate(members)]
 

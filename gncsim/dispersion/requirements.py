@@ -83,7 +83,24 @@ class RequirementResult:
 
 
 def parse_requirement(text: str, outcomes=OUTCOME_KEYS) -> Requirement:
-    """Parse ``'apogee_m.p05 > 3000'`` (raises :class:`GncsimInputError` if malformed)."""
+    """Parse ``'apogee_m.p05 > 3000'``.
+
+    Parameters
+    ----------
+    text : str
+        ``OUTCOME.STATISTIC OP VALUE``, with an outcome key, a statistic of the summary (``mean``, ``std``,
+        ``p05``, ...), one of ``< <= > >= ==`` and a number.
+    outcomes : tuple of str
+        The outcome keys a requirement may name.
+
+    Returns
+    -------
+    Requirement
+
+    Raises
+    ------
+    GncsimInputError
+        If the text is malformed or names an unknown outcome or statistic."""
     m = _RE.match(text)
     if not m:
         raise GncsimInputError(f"malformed requirement {text!r}: write OUTCOME.STAT OP NUMBER, "
@@ -103,7 +120,19 @@ def parse_requirement(text: str, outcomes=OUTCOME_KEYS) -> Requirement:
 
 
 def check_requirements(requirements, summary: dict) -> list[RequirementResult]:
-    """Evaluate parsed requirements against a summary (:func:`gncsim.analysis.statistics.summarize`)."""
+    """Evaluate parsed requirements against a summary (:func:`gncsim.analysis.statistics.summarize`).
+
+    Parameters
+    ----------
+    requirements : iterable of Requirement
+        From :func:`parse_requirement`.
+    summary : dict
+        A Monte Carlo summary.
+
+    Returns
+    -------
+    list of RequirementResult
+        One per requirement: the value found, whether it passed and the margin."""
     out = []
     for r in requirements:
         if r.stat is None:

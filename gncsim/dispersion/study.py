@@ -121,7 +121,8 @@ def make_study(loaded: LoadedRocket, parameters: dict, *, model: FlightModel | N
         :class:`Distribution`, which is checked too).
     model : FlightModel, optional
         The nominal model (built from ``loaded`` if omitted).
-    sampling : {'lhs', 'random'}
+    sampling : str
+        A sampler of :data:`gncsim.dispersion.sampling.SAMPLERS` (``lhs`` or ``random``).
     source : Path, optional
         File the uncertainty was written in (default: the rocket file), for error messages.
     samples, seed : int, optional
@@ -130,6 +131,11 @@ def make_study(loaded: LoadedRocket, parameters: dict, *, model: FlightModel | N
         Line numbers of ``source`` by key path.
     prefix : tuple
         Key path of the parameters mapping inside ``source``.
+
+    Returns
+    -------
+    Study
+        The rocket with its resolved, checked uncertain parameters.
     """
     model = model if model is not None else build_model(loaded)
     source = Path(source) if source is not None else loaded.path
@@ -195,6 +201,16 @@ def _load_rocket_and_section(path: Path) -> tuple[LoadedRocket, dict | None, dic
 
 def load_study(path: str | Path) -> Study:
     """Read a rocket file with ``dispersions:`` or a Monte Carlo file into a :class:`Study`.
+
+    Parameters
+    ----------
+    path : str or Path
+        A rocket file with a ``dispersions:`` section, or a Monte Carlo file naming a rocket file.
+
+    Returns
+    -------
+    Study
+        The rocket, its nominal model and the resolved uncertain parameters.
 
     Raises
     ------

@@ -39,7 +39,16 @@ _RE = re.compile(rf"^\s*([^=\s]+)\s*=\s*({_NUM})\s*:\s*({_NUM})\s*:\s*({_NUM})\s
 
 @dataclass(frozen=True)
 class SweepAxis:
-    """One swept parameter: ``count`` values evenly spaced from ``start`` to ``stop`` (both included)."""
+    """One swept parameter: ``count`` values evenly spaced from ``start`` to ``stop`` (both included).
+
+    Attributes
+    ----------
+    name : str
+        A short name or rocket-file path (``environment.rail.elevation_deg``).
+    start, stop : float
+        First and last value, in the parameter's unit.
+    count : int
+        Number of values."""
 
     name: str
     start: float
@@ -53,7 +62,26 @@ class SweepAxis:
 
 
 def parse_sweep_param(text: str) -> SweepAxis:
-    """Parse ``'environment.rail.elevation_deg=80:90:6'`` (raises :class:`GncsimInputError` if malformed)."""
+    """Parse ``'environment.rail.elevation_deg=80:90:6'``.
+
+    Parameters
+    ----------
+    text : str
+        ``NAME=START:STOP:COUNT``.
+
+    Returns
+    -------
+    SweepAxis
+
+    Raises
+    ------
+    GncsimInputError
+        If the text is malformed or a number is not finite.
+
+    Examples
+    --------
+    >>> parse_sweep_param("environment.rail.elevation_deg=80:90:6").count
+    6"""
     m = _RE.match(text)
     if not m:
         raise GncsimInputError(f"malformed sweep parameter {text!r}: write PATH=START:STOP:COUNT, "
@@ -110,6 +138,24 @@ class SweepResult:
 def run_sweep(source: str | Path | Study, axes: list[SweepAxis], *, workers: int | None = None,
               dask: str | None = None, progress: bool = False) -> SweepResult:
     """Fly the grid of ``axes`` (one or two) for a rocket file or Monte Carlo file.
+
+    Parameters
+    ----------
+    source : str, Path or Study
+        The rocket file (or Monte Carlo file, or a ready study) whose parameters are swept.
+    axes : list of SweepAxis
+        One or two axes; a two-axis sweep flies every pair of values.
+    workers : int, optional
+        Local worker processes (default: the usable cores).
+    dask : str, optional
+        A Dask scheduler address or ``"local"``.
+    progress : bool
+        Show a progress bar on stderr.
+
+    Returns
+    -------
+    SweepResult
+        The grid's outcomes, one row per grid point.
 
     Raises
     ------

@@ -29,7 +29,7 @@ MAX_CHUTES = 4
 
 # ----------------------------------------------------------------- parameters
 _PARAMS = [
-    # mass model, eqs. (17)-(18)
+    # mass model, eqs. (17)–(18)
     "m_wet", "m_dry", "xcg_wet", "xcg_dry",
     "Ixx_wet", "Iyy_wet", "Izz_wet", "Ixy_wet", "Ixz_wet", "Iyz_wet",
     "Ixx_dry", "Iyy_dry", "Izz_dry", "Ixy_dry", "Ixz_dry", "Iyz_dry",
@@ -180,6 +180,7 @@ FAILURE_REASONS = {
     1: "state became NaN or infinite",
     2: "tumbling on ascent (angle of attack above 90 degrees)",
     3: "time limit reached before landing",
+    4: "integrator stalled: step limit reached before the time limit",
 }
 
 # ----------------------------------------------------------------- log columns

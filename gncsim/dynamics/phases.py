@@ -25,9 +25,8 @@ __all__ = ["step_end", "arm_next_chute", "check_failure", "transitions", "FAILUR
 
 _INF = 1.0e300
 
-#: ``failure`` event value of a flight stopped by the step-count watchdog.
+#: ``failure`` event value of a flight stopped by the step-count watchdog (:data:`layout.FAILURE_REASONS`).
 FAILURE_STALLED = 4
-L.FAILURE_REASONS.setdefault(FAILURE_STALLED, "integrator stalled: step limit reached before the time limit")
 
 
 @njit(cache=True, inline="always")

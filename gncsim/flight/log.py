@@ -122,13 +122,15 @@ class BatchResult:
     def static_margin_at_rail_exit(self, i: int = 0) -> float:
         """Static margin at rail exit (Mach and mass at that instant), calibres.
 
-        The CG is that of flight ``i``'s own (possibly dispersed) mass model, eq. (17).
+        The CG is that of flight ``i``'s own (possibly dispersed) mass model, eq. (17), and the CP that of its
+        own aerodynamic tables and diameter (a geometry-dispersed batch flies several).
         """
         mach = self.event("rail_exit_mach", i)
         mass = self.event("rail_exit_mass", i)
         if not math.isfinite(mach):
             return math.nan
-        return self.plant.model.rocket.static_margin(mach, mass, row_mass_model(self.plant.params[i]))
+        rocket = self.plant.flight_model(i).rocket
+        return rocket.static_margin(mach, mass, row_mass_model(self.plant.params[i]))
 
     def summary(self, i: int = 0) -> dict:
         """Outcome of flight ``i``: :data:`SUMMARY_KEYS` plus status and parachute events."""

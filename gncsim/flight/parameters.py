@@ -332,7 +332,7 @@ def _entries() -> list[Parameter]:
                   description="scale factor on the normal-force coefficients C_N (body and fins)"),
         Parameter(name="k_cm", columns=("k_cm",), read=lambda m: 1.0, interval=POSITIVE,
                   description="scale factor on the aerodynamic moment coefficients C_m"),
-        # mass model, eqs. (17)-(18)
+        # mass model, eqs. (17)–(18)
         Parameter(name="wet_mass", columns=("m_wet",), read=lambda m: rocket(m).mass.wet_mass,
                   path=("mass", "wet", "mass"), coupling=MOTOR_MASS, unit="kg", interval=POSITIVE,
                   description="mass at ignition; the dry mass follows (wet − propellant)"),
@@ -570,7 +570,7 @@ def check_row(row: np.ndarray) -> str:
 
 
 def row_mass_model(row: np.ndarray) -> MassModel:
-    """The mass model (eqs. 17–18) a packed row stands for."""
+    """The mass model (eqs. (17)–(18)) a packed row stands for."""
 
     def tensor(tag):
         ixx, iyy, izz = (row[_IX(f"I{a}_{tag}")] for a in ("xx", "yy", "zz"))

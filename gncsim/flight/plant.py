@@ -11,6 +11,7 @@ different geometries fly in one batch through :meth:`Plant.from_models`.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass, field, replace
 
@@ -242,6 +243,44 @@ class Plant:
                     T.Turbulence(np.zeros(2), np.zeros((n, 2, 3))), index, tuple(models))
         plant.draw_turbulence(seeds)
         return plant
+
+    @staticmethod
+    def batch_key(model: FlightModel, memo: dict | None = None) -> tuple:
+        """What the flights of one batch share (:meth:`from_models`), as a hashable key.
+
+        Two models with equal keys can fly in one plant whatever their geometry
+        and aerodynamic tables: they have the same thrust curve, atmosphere
+        table, Mach and α grids, fin layout and turbulence grid step.
+
+        Parameters
+        ----------
+        model : FlightModel
+        memo : dict, optional
+            Digests of atmosphere tables already computed, by profile object (pass one dict for many models).
+
+        Returns
+        -------
+        tuple
+        """
+        def digest(*arrays) -> str:
+            h = hashlib.sha1()
+            for a in arrays:
+                h.update(np.ascontiguousarray(a).tobytes())
+                h.update(b"|")
+            return h.hexdigest()
+
+        atm_id = (id(model.environment.atmosphere), model.environment.site.elevation)
+        if memo is not None and atm_id in memo:
+            atm = memo[atm_id][1]
+        else:
+            env = _atmosphere(model)
+            atm = digest(env.grid, env.values)
+            if memo is not None:
+                memo[atm_id] = (model.environment.atmosphere, atm)  # keeps the profile alive while its id is a key
+        fin_set, theta, _ = _fin_layout(model)
+        a, motor = model.rocket.aero, model.rocket.motor
+        return (digest(motor.time, motor.thrust), atm, digest(a.mach, a.alpha), digest(fin_set, theta),
+                int(np.shape(a.fin_cn)[0]), float(model.environment.wind.turbulence_step))
 
     def with_aero(self, tables: list[AeroTables], index, fin_cant=None) -> "Plant":
         """This batch with other aerodynamic table sets: flight ``i`` flies ``tables[index[i]]``.

@@ -61,7 +61,13 @@ class ImuSample(Message):
 
 @dataclass(frozen=True)
 class MagnetometerSample(Message):
-    """A magnetometer's output: the field in the body frame, nT (eq. (25))."""
+    """A magnetometer's output.
+
+    Attributes
+    ----------
+    field_body : ndarray (N, 3)
+        Measured magnetic field in the body frame, nT (eq. (25)).
+    """
 
     field_body: np.ndarray
 
@@ -87,7 +93,15 @@ class GpsFix(Message):
 
 @dataclass(frozen=True)
 class BarometerSample(Message):
-    """A barometer's output: static pressure, Pa, and the pressure altitude it implies, m."""
+    """A barometer's output.
+
+    Attributes
+    ----------
+    pressure : ndarray (N,)
+        Measured static pressure, Pa.
+    altitude : ndarray (N,)
+        The pressure altitude it implies, m.
+    """
 
     pressure: np.ndarray
     altitude: np.ndarray
@@ -111,23 +125,40 @@ class NavEstimate(Message):
 
 @dataclass(frozen=True)
 class ControlCommand(Message):
-    """A controller's output to the actuators: ``values[N, k]`` in the actuator's units (for example roll,
-    pitch and yaw commands, or one deflection per fin panel, rad)."""
+    """A controller's output to the actuators.
+
+    Attributes
+    ----------
+    values : ndarray (N, k)
+        Commands in the actuator's units (for example roll, pitch and yaw commands, or one deflection per fin
+        panel, rad).
+    """
 
     values: np.ndarray
 
 
 @dataclass(frozen=True)
 class FinDeflections(Message):
-    """Per-panel fin deflections δ, rad, ``delta[N, n_fins]`` (a plant input, held until the next sample)."""
+    """Per-panel fin deflections (a plant input, held until the next sample).
+
+    Attributes
+    ----------
+    delta : ndarray (N, n_fins)
+        Deflection δ of every fin panel, rad (positive δ gives positive roll).
+    """
 
     delta: np.ndarray
 
 
 @dataclass(frozen=True)
 class BodyForceMoment(Message):
-    """Actuator force and moment about the CG in the body frame, ``values[N, 6]`` = (Fx, Fy, Fz, N; Mx, My,
-    Mz, N·m), added in eqs. (14)–(15) (a plant input, held until the next sample)."""
+    """Actuator force and moment about the CG in the body frame (a plant input, held until the next sample).
+
+    Attributes
+    ----------
+    values : ndarray (N, 6)
+        (Fx, Fy, Fz) in N and (Mx, My, Mz) in N·m, added to the forces and moments of eqs. (14)–(15).
+    """
 
     values: np.ndarray
 

@@ -29,12 +29,28 @@ PLANT = "plant"
 
 
 class WiringError(ValueError):
-    """The blocks cannot be wired: an input nobody produces, an ambiguous input, a cycle or a duplicate name."""
+    """The blocks cannot be wired: an input nobody produces, an ambiguous input, a cycle or a duplicate name.
+
+    Attributes
+    ----------
+    args : tuple
+        The message, which names the block and the port.
+    """
 
 
 @dataclass(frozen=True)
 class Connection:
-    """One wire: ``producer.output`` → ``consumer.input``, carrying ``message`` (a message type)."""
+    """One wire of the loop: ``producer.output`` → ``consumer.input``.
+
+    Attributes
+    ----------
+    producer, output : str
+        The producing block (``"plant"`` for the truth) and its output port.
+    consumer, input : str
+        The consuming block and its input port.
+    message : type
+        The message type carried.
+    """
 
     producer: str
     output: str

@@ -5,7 +5,7 @@ import math
 import pytest
 
 from gncsim.config.loader import format_path, load_rocket_file
-from gncsim.config.paths import field_type, parse_path, set_value_at, value_at, without_paths
+from gncsim.config.paths import field_type, parse_path, set_value_at, value_at
 from gncsim.interval import Interval
 
 
@@ -43,7 +43,7 @@ def test_paths_the_schema_does_not_have(path):
     assert field_type(path) is None
 
 
-def test_reading_writing_and_dropping_fields(calisto_path):
+def test_reading_and_writing_fields(calisto_path):
     cfg = load_rocket_file(calisto_path).config
     assert value_at(cfg, ("fins", 0, "span")) == 0.11
     data = cfg.model_dump()
@@ -52,7 +52,3 @@ def test_reading_writing_and_dropping_fields(calisto_path):
         value_at(cfg, ("fins", 3, "span"))
     set_value_at(data, ("fins", 0, "span"), 0.2)
     assert data["fins"][0]["span"] == 0.2
-    dropped = without_paths(data, [("environment", "rail"), ("mass", "wet", "mass"), ("no", "such"), ("fins", 0)])
-    assert "rail" not in dropped["environment"] and "mass" not in dropped["mass"]["wet"]
-    assert dropped["fins"][0] is None
-    assert data["environment"]["rail"]["length"] == 5.2 and data["fins"][0]["span"] == 0.2   # a copy

@@ -5,7 +5,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from gncsim.config.paths import set_value_at
-from gncsim.dispersion.batch import evaluate_batch, fly_logged, table_key
+from gncsim.dispersion.batch import evaluate_batch, fly_logged
 from gncsim.dispersion.runner import run_montecarlo
 from gncsim.dispersion.study import make_study
 from gncsim.dynamics import layout as L
@@ -33,20 +33,80 @@ def test_sampled_motor_reaches_the_flight(calisto_study):
     assert cols["burnout_time_s"][0] == pytest.approx(0.8 * tb0, abs=0.011)
 
 
-@pytest.mark.parametrize("path, value, shared", [
-    (("mass", "wet", "mass"), 19.0, True), (("environment", "rail", "elevation_deg"), 80.0, True),
-    (("parachutes", 1, "delay"), 2.0, True), (("simulation", "dt"), 0.005, True),
-    (("environment", "wind", "speed"), 3.0, True), (("motor", "nozzle_station"), 2.5, True),
-    (("fins", 0, "span"), 0.12, False), (("body", "diameter"), 0.13, False),
-    (("environment", "wind", "reference_height"), 5.0, False), (("motor", "clip_time"), 3.0, False),
-    (("environment", "site", "latitude"), 40.0, False),
-])
-def test_table_key_ignores_exactly_the_row_only_fields(calisto_study, path, value, shared):
-    cfg = calisto_study.loaded.config
+def _edited(cfg, path, value):
     data = cfg.model_dump()
     set_value_at(data, path, value)
-    edited = type(cfg).model_validate(data)
-    assert (table_key(edited) == table_key(cfg)) is shared
+    return type(cfg).model_validate(data)
+
+
+@pytest.mark.parametrize("path, value", [
+    (("mass", "wet", "mass"), 19.0), (("environment", "rail", "elevation_deg"), 80.0),
+    (("parachutes", 1, "delay"), 2.0), (("simulation", "dt"), 0.005), (("environment", "wind", "speed"), 3.0),
+    (("motor", "nozzle_station"), 2.5),
+])
+def test_row_only_fields_reach_only_the_row(calisto_study, path, value):
+    """A field the table marks row-only changes neither the tables nor what a plant shares: the row carries it."""
+    from gncsim.build import build_model
+    from gncsim.config.loader import LoadedRocket
+    from gncsim.flight.parameters import row_only_paths
+    from gncsim.flight.plant import Plant
+
+    assert any(path[:len(q)] == q for q in row_only_paths())
+    base = calisto_study.model
+    loaded = calisto_study.loaded
+    model = build_model(LoadedRocket(_edited(loaded.config, path, value), loaded.path, loaded.lines))
+    assert Plant.batch_key(model) == Plant.batch_key(base)
+    for name in ("body_cn", "body_xcp", "fin_cn", "fin_xcp", "ca_power_off", "ca_power_on"):
+        np.testing.assert_array_equal(getattr(model.rocket.aero, name), getattr(base.rocket.aero, name))
+    assert not np.array_equal(pack_params(model), pack_params(base))
+
+
+@pytest.mark.parametrize("path, value, same_plant", [
+    (("fins", 0, "span"), 0.12, True), (("body", "diameter"), 0.13, True), (("fins", 0, "cant_deg"), 1.0, True),
+    (("motor", "clip_time"), 3.0, False), (("fins", 0, "count"), 3, False),
+])
+def test_geometry_shares_a_plant_and_the_motor_does_not(calisto_study, path, value, same_plant):
+    from gncsim.build import build_model
+    from gncsim.config.loader import LoadedRocket
+    from gncsim.flight.parameters import row_only_paths
+    from gncsim.flight.plant import Plant
+
+    assert not any(path[:len(q)] == q for q in row_only_paths())
+    loaded = calisto_study.loaded
+    model = build_model(LoadedRocket(_edited(loaded.config, path, value), loaded.path, loaded.lines))
+    assert (Plant.batch_key(model) == Plant.batch_key(calisto_study.model)) is same_plant
+
+
+def test_geometry_dispersed_samples_fly_as_one_batch_equal_to_single_flights(calisto_study):
+    """Nose length, diameter, fin span and cant dispersed: one plant for the whole batch, each sample with its
+    own aerodynamic table set and cant, and every result equal bit for bit to that sample flown alone."""
+    from gncsim.dispersion.batch import _edited_model, _prepare
+    from gncsim.flight.plant import Plant
+    from gncsim.flight.simulation import simulate
+
+    spec = {"nose_length": {"uniform": [0.5, 0.6]}, "diameter": {"uniform": [0.125, 0.13]},
+            "fins[0].span": {"uniform": [0.10, 0.12]}, "fins[0].cant_deg": {"uniform": [0.0, 1.0]},
+            "wet_mass": {"gaussian": 0.3}}
+    study = make_study(calisto_study.loaded, spec, model=calisto_study.model)
+    values = np.array([[0.52, 0.126, 0.105, 0.2, 19.1], [0.58, 0.129, 0.118, 0.9, 19.3],
+                       [0.55, 0.127, 0.110, 0.5, 19.2]])
+    seeds = np.array([11, 12, 13])
+    plants, reasons = _prepare(study, values, seeds)
+    assert reasons == ["", "", ""] and len(plants) == 1 and plants[0][1] == [0, 1, 2]
+    plant = plants[0][0]
+    assert len(set(plant.aero_index.tolist())) == 3
+    batch = simulate(plant, log=False)
+    for k in range(3):
+        edits = {p.parameter.path: values[k, j] for j, p in enumerate(study.parameters) if p.parameter.kind == "file"}
+        single = Plant.from_model(_edited_model(study, edits), 1, [int(seeds[k])])
+        single = type(single).select(plant, [k])  # the sample's own row, table set, cant and turbulence
+        alone = simulate(single, log=False)
+        np.testing.assert_array_equal(alone.events[0], batch.events[k])
+    cols = evaluate_batch(study, [0, 1, 2], values, seeds)
+    assert list(cols["status"]) == ["ok"] * 3
+    np.testing.assert_array_equal(cols["apogee_m"], [batch.summary(k)["apogee_m"] for k in range(3)])
+    # wider fins and more cant: the geometry reached the flight
+    assert len(set(np.round(cols["apogee_m"], 6))) == 3
 
 
 def _shear_exponent_entry():

@@ -66,7 +66,16 @@ def program_digest(executable: str | Path) -> str:
 
 
 def tables_to_dict(tables: AeroTables) -> dict:
-    """JSON-able form of an :class:`AeroTables`."""
+    """JSON-able form of an :class:`AeroTables`.
+
+    Parameters
+    ----------
+    tables : AeroTables
+
+    Returns
+    -------
+    dict
+        Every grid and table as nested lists, with the source and reference values."""
     d: dict = {name: np.asarray(getattr(tables, name), dtype=float).tolist() for name in _ARRAYS}
     d["fin_cn_shape"] = list(np.shape(tables.fin_cn))
     d.update({
@@ -79,7 +88,23 @@ def tables_to_dict(tables: AeroTables) -> dict:
 
 
 def tables_from_dict(d: dict, file: str | Path | None = None) -> AeroTables:
-    """Rebuild an :class:`AeroTables` from :func:`tables_to_dict` output."""
+    """Rebuild an :class:`AeroTables` from :func:`tables_to_dict` output.
+
+    Parameters
+    ----------
+    d : dict
+        The output of :func:`tables_to_dict`.
+    file : str or Path, optional
+        The file it was read from, for error messages.
+
+    Returns
+    -------
+    AeroTables
+
+    Raises
+    ------
+    GncsimInputError
+        If the data is not a table file of this version."""
     try:
         arrays = {name: np.asarray(d[name], dtype=float) for name in _ARRAYS}
         arrays["fin_cn"] = arrays["fin_cn"].reshape(d["fin_cn_shape"])

@@ -110,6 +110,11 @@ def _table_dict(t: Table) -> dict:
 def output_to_dict(output: DatcomOutput) -> dict:
     """The parsed output as plain data (``json.dumps``-able).
 
+    Parameters
+    ----------
+    output : DatcomOutput
+        From :func:`gncsim.aero.datcom.parse_output`.
+
     Returns
     -------
     dict
