@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from ..registry import Registry
 from .blocks import FixedDeflection, IdealFinActuator, TruthNavigation
+from .sensors import Barometer, Gps, Imu, Magnetometer
 
 __all__ = ["SENSORS", "NAVIGATION", "CONTROLLERS", "ACTUATORS", "BLOCK_SIGNATURE"]
 
@@ -28,5 +29,9 @@ CONTROLLERS = Registry("controller type", BLOCK_SIGNATURE, _INTERFACE)
 ACTUATORS = Registry("actuator type", BLOCK_SIGNATURE, _INTERFACE)
 
 NAVIGATION.register("truth", TruthNavigation)
+SENSORS.register("imu", Imu)
+SENSORS.register("barometer", Barometer)
+SENSORS.register("gps", Gps)
+SENSORS.register("magnetometer", Magnetometer)
 CONTROLLERS.register("fixed", FixedDeflection)
 ACTUATORS.register("ideal_fins", IdealFinActuator)

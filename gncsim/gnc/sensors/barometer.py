@@ -1,0 +1,115 @@
+"""Barometer: static pressure from the flight's own atmosphere, with lag, bias, noise and quantisation.
+
+The pressure is the plant's (:attr:`PlantTruth.pressure`: ISA, ERA5 or a sounding, whatever the
+rocket file flies). The sensor's response is a first-order lag of time constant τ
+(p_f ← p_f + (1 − e^(−Δt/τ))(p − p_f)), then a constant bias and white noise are added and
+the output is rounded to the resolution.
+
+Altitude is computed the way flight computers compute it: the pressure altitude of the
+standard atmosphere's troposphere, h_p(p) = (T₀/L)(1 − (p/p₀)^(R L/g₀)) with T₀ = 288.15 K,
+L = 0.0065 K/m, p₀ = 101 325 Pa, R = 287.05287 J/(kg·K), g₀ = 9.80665 m/s², taken relative to
+the ground reference: the mean pressure of the first ``reference_samples`` samples on the pad
+(the "zero at boot" of an altimeter). The reported altitude is h_p(p) − h_p(p_ref), a height
+above the pad. It differs from the true height by the non-standard temperature of the day and
+by the geopotential-to-geometric difference (z²/R_E: 1.4 m at 3 km).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...environment.atmosphere import G0, R_AIR
+from ...flight.truth import PlantTruth
+from ..messages import BarometerSample
+from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, quantise
+
+__all__ = ["Barometer", "pressure_altitude", "pressure_altitude_slope"]
+
+_T0, _LAPSE, _P0 = 288.15, 0.0065, 101_325.0
+_EXPONENT = R_AIR * _LAPSE / G0
+
+
+def pressure_altitude(p) -> np.ndarray:
+    """Standard pressure altitude of the pressure ``p``, Pa → m (troposphere formula)."""
+    return (_T0 / _LAPSE) * (1.0 - np.power(np.asarray(p, dtype=float) / _P0, _EXPONENT))
+
+
+def pressure_altitude_slope(p) -> np.ndarray:
+    """dh_p/dp at ``p``, m/Pa (negative)."""
+    p = np.asarray(p, dtype=float)
+    return -(_T0 / _LAPSE) * _EXPONENT * np.power(p / _P0, _EXPONENT - 1.0) / _P0
+
+
+class Barometer(SensorBlock):
+    """A static-pressure sensor and the altitude a flight computer derives from it.
+
+    Parameters
+    ----------
+    name : str
+        Block name.
+    rate_hz : float
+        Output rate, Hz.
+    noise_pa : float
+        Standard deviation of the white noise, Pa.
+    bias_pa : float
+        Constant bias, Pa.
+    resolution_pa : float
+        Output quantum, Pa (0: none).
+    lag_s : float
+        Time constant of the first-order lag, s (0: none).
+    reference_samples : int
+        Number of pad samples averaged for the ground reference pressure.
+    seed : int or sequence of int
+        The flights' seeds.
+    """
+
+    inputs = {"truth": PlantTruth}
+    outputs = {"baro": BarometerSample}
+    measurement_size = 1
+
+    def __init__(self, name: str = "baro", rate_hz: float = 50.0, *, noise_pa: float = 0.0, bias_pa: float = 0.0,
+                 resolution_pa: float = 0.0, lag_s: float = 0.0, reference_samples: int = 10, seed=0,
+                 sources=None):
+        super().__init__(name, rate_hz, seed=seed, sources=sources)
+        self.noise_pa, self.bias_pa = float(noise_pa), float(bias_pa)
+        self.resolution_pa, self.lag_s = float(resolution_pa), float(lag_s)
+        self.reference_samples = int(reference_samples)
+        if self.noise_pa < 0 or self.resolution_pa < 0 or self.lag_s < 0 or self.reference_samples < 1:
+            raise ValueError(f"barometer {name!r}: noise, resolution and lag must not be negative, "
+                             "and the reference needs at least one sample")
+
+    def _reset_state(self, n):
+        self._filtered = None
+        self._ref_sum = np.zeros(n)
+        self._ref_count = 0
+        self.reference_pressure = np.full(n, np.nan)
+
+    def step(self, t, inputs):
+        """One pressure sample and its altitude for every flight."""
+        p = inputs["truth"].pressure
+        if self._filtered is None or self.lag_s == 0.0:
+            self._filtered = p.copy()
+        else:
+            self._filtered = self._filtered + (1.0 - math.exp(-self.period / self.lag_s)) * (p - self._filtered)
+        measured = quantise(self._filtered + self.bias_pa + self.noise_pa * self.noise.normal(1)[:, 0],
+                            self.resolution_pa)
+        if self._ref_count < self.reference_samples:
+            self._ref_sum += measured
+            self._ref_count += 1
+            self.reference_pressure = self._ref_sum / self._ref_count
+        altitude = pressure_altitude(measured) - pressure_altitude(self.reference_pressure)
+        return {"baro": BarometerSample(t, measured, altitude)}
+
+    def measurement_covariance(self, pressure) -> np.ndarray:
+        """R of the altitude at ``pressure`` (N,): (dh/dp)²(σ_p² + q²/12), (N, 1, 1), m²."""
+        s = pressure_altitude_slope(pressure)
+        var = s * s * (self.noise_pa ** 2 + self.resolution_pa ** 2 / 12.0)
+        return np.asarray(var, dtype=float).reshape(-1, 1, 1)
+
+    def observation_matrix(self) -> np.ndarray:
+        """H (1, 15): the altitude error is the Up component of the position error."""
+        h = np.zeros((1, N_ERROR_STATE))
+        h[0, ERROR_STATE["position"].start + 2] = 1.0
+        return h

@@ -1,0 +1,114 @@
+"""GPS receiver: position and velocity fixes with accuracies, dropped fixes, latency and loss of lock.
+
+At each output instant the receiver reports the antenna's position and velocity (ENU, from the
+launch point; the antenna at ``station`` and lateral ``offset``, lever arm r from the CG:
+p_ant = p_CG + C_BIᵀ r, v_ant = v_CG + C_BIᵀ (ω × r)) as they were ``latency_s`` earlier,
+p(t − L) ≈ p − vL + ½aL² and v(t − L) ≈ v − aL with the truth's acceleration, plus white noise:
+σ_h on East and North, σ_v on Up, σ_vel on each velocity axis.
+
+A fix is dropped (``valid`` False, values NaN) with probability 1 − ``output_probability``, and
+lock is lost while the speed exceeds ``max_speed_mps`` or the altitude above sea level exceeds
+``max_altitude_m`` (the COCOM limits, 515 m/s and 18 000 m by default; set them as the
+receiver's data sheet says); the receiver reacquires as soon as it is back inside both.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...flight.truth import PlantTruth
+from ..messages import GpsFix
+from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, cross, dcm_bi_batch
+from .imu import lever_arm
+
+__all__ = ["Gps"]
+
+
+class Gps(SensorBlock):
+    """A GPS receiver.
+
+    Parameters
+    ----------
+    name : str
+        Block name.
+    rate_hz : float
+        Output rate, Hz.
+    horizontal_accuracy_m, vertical_accuracy_m : float
+        Standard deviation of the position noise on each horizontal axis and on Up, m.
+    velocity_accuracy_mps : float
+        Standard deviation of the velocity noise on each axis, m/s.
+    output_probability : float
+        Probability that a fix is output, in [0, 1].
+    latency_s : float
+        Age of the fix when it is output, s.
+    max_speed_mps, max_altitude_m : float
+        Loss of lock above this speed or this altitude above sea level.
+    station : float or None
+        Antenna station, m from the nose tip (None: at the CG).
+    offset : (float, float)
+        Antenna lateral position in body y and z, m.
+    seed : int or sequence of int
+        The flights' seeds.
+    """
+
+    inputs = {"truth": PlantTruth}
+    outputs = {"fix": GpsFix}
+    measurement_size = 6
+
+    def __init__(self, name: str = "gps", rate_hz: float = 10.0, *, horizontal_accuracy_m: float = 2.5,
+                 vertical_accuracy_m: float = 5.0, velocity_accuracy_mps: float = 0.1, output_probability: float = 1.0,
+                 latency_s: float = 0.0, max_speed_mps: float = 515.0, max_altitude_m: float = 18_000.0,
+                 station: float | None = None, offset=(0.0, 0.0), seed=0, sources=None):
+        super().__init__(name, rate_hz, seed=seed, sources=sources)
+        self.sigma_position = np.array([horizontal_accuracy_m, horizontal_accuracy_m, vertical_accuracy_m], float)
+        self.sigma_velocity = float(velocity_accuracy_mps)
+        self.output_probability = float(output_probability)
+        self.latency_s = float(latency_s)
+        self.max_speed_mps, self.max_altitude_m = float(max_speed_mps), float(max_altitude_m)
+        self.station = None if station is None else float(station)
+        self.offset = tuple(float(v) for v in offset)
+        if (np.any(self.sigma_position < 0) or self.sigma_velocity < 0 or not 0.0 <= self.output_probability <= 1.0
+                or self.latency_s < 0 or self.max_speed_mps <= 0 or len(self.offset) != 2):
+            raise ValueError(f"GPS {name!r}: accuracies and latency must not be negative, the output probability "
+                             "is in [0, 1] and the limits are positive")
+
+    def antenna(self, truth: PlantTruth) -> tuple[np.ndarray, np.ndarray]:
+        """True antenna position and velocity, ENU, (N, 3) each."""
+        if self.station is None:
+            return truth.position_enu.copy(), truth.velocity_enu.copy()
+        r = lever_arm(truth.xcg, self.station, self.offset)
+        c_ib = np.transpose(dcm_bi_batch(truth.quaternion), (0, 2, 1))
+        p = truth.position_enu + np.einsum("nij,nj->ni", c_ib, r)
+        v = truth.velocity_enu + np.einsum("nij,nj->ni", c_ib, cross(truth.omega_body, r))
+        return p, v
+
+    def step(self, t, inputs):
+        """One fix for every flight."""
+        truth = inputs["truth"]
+        p, v = self.antenna(truth)
+        lat = self.latency_s
+        if lat > 0.0:
+            a = truth.accel_inertial
+            p = p - v * lat + 0.5 * a * lat * lat
+            v = v - a * lat
+        eta = self.noise.normal(6)
+        u = self.noise.uniform()
+        p = p + self.sigma_position * eta[:, :3]
+        v = v + self.sigma_velocity * eta[:, 3:]
+        speed = np.linalg.norm(truth.velocity_enu, axis=1)
+        valid = (u < self.output_probability) & (speed <= self.max_speed_mps) & (
+            truth.position_enu[:, 2] <= self.max_altitude_m)
+        p[~valid] = np.nan
+        v[~valid] = np.nan
+        return {"fix": GpsFix(t, p, v, valid)}
+
+    def measurement_covariance(self) -> np.ndarray:
+        """R (6, 6): diag(σ_h², σ_h², σ_v², σ_vel², σ_vel², σ_vel²), m² and (m/s)²."""
+        return np.diag(np.concatenate([self.sigma_position, np.full(3, self.sigma_velocity)]) ** 2)
+
+    def observation_matrix(self) -> np.ndarray:
+        """H (6, 15): position and velocity errors observed directly."""
+        h = np.zeros((6, N_ERROR_STATE))
+        h[0:3, ERROR_STATE["position"]] = np.eye(3)
+        h[3:6, ERROR_STATE["velocity"]] = np.eye(3)
+        return h
