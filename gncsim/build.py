@@ -33,7 +33,7 @@ from .vehicle.parachute import Parachute
 __all__ = ["AERO_SOURCES", "ATMOSPHERE_MODELS", "build_geometry", "build_aero", "datcom_grid", "build_motor",
            "build_mass", "build_parachutes", "datcom_tables", "locate_error", "build_environment", "build_model",
            "build_plant", "load_model", "estimator_source", "datcom_source", "isa_model", "era5_model",
-           "sounding_model"]
+           "sounding_model", "build_flight_software", "load_flight"]
 
 
 def build_geometry(cfg: RocketFile) -> RocketGeometry:
@@ -293,3 +293,109 @@ def load_model(path: str | Path) -> FlightModel:
 def build_plant(model: FlightModel, n: int = 1, seeds=None) -> Plant:
     """Pack ``model`` into a batch of ``n`` flights."""
     return Plant.from_model(model, n, seeds)
+
+
+def _sensor_block(loaded: LoadedRocket, model: FlightModel, key: str, cfg, seeds):
+    """One sensor block of the ``sensors:`` section, its fields checked against the rocket."""
+    from .gnc.registry import SENSORS
+
+    where = ("sensors", key)
+    max_rate = 1.0 / model.settings.dt
+    if cfg.rate_hz > max_rate + 1e-9:
+        raise loaded.error(f"{cfg.rate_hz:g} Hz is above the plant's rate limit, 1/dt = {max_rate:g} Hz "
+                           "(simulation.dt)", *where, "rate_hz")
+    params = cfg.model_dump(exclude={"type", "rate_hz"})
+    geometry = model.rocket.geometry
+    station = params.get("station")
+    if station is not None:
+        if not 0.0 <= station <= geometry.length:
+            raise loaded.error(f"station {station:g} m is outside the body (0 to {geometry.length:g} m)",
+                               *where, "station")
+        radius = geometry.radius_at(station)
+        lateral = math.hypot(*params["offset"])
+        if lateral > radius + 1e-12:
+            raise loaded.error(f"the mounting point is {lateral:g} m off the axis, outside the body "
+                               f"(radius {radius:g} m at station {station:g} m)", *where, "offset")
+    if key == "magnetometer":
+        from .gnc.sensors.magnetometer import check_magnetic_model
+
+        site = model.environment.site
+        try:
+            check_magnetic_model(site.latitude, site.longitude, site.elevation, site.date)
+        except ValueError as exc:
+            raise loaded.error(str(exc), "environment", "site", "date" if "date" in str(exc) else "elevation") from None
+        params.update(latitude=site.latitude, longitude=site.longitude, elevation=site.elevation, date=site.date)
+    try:
+        make = SENSORS.get(cfg.type)
+    except RegistryError as exc:
+        raise loaded.error(str(exc), *where, "type") from None
+    try:
+        return make(key, cfg.rate_hz, seed=seeds, **params)
+    except (TypeError, ValueError) as exc:
+        raise loaded.error(f"sensor {key!r} ({cfg.type}) cannot be built: {exc}", *where, "type") from None
+
+
+def build_flight_software(loaded: LoadedRocket, model: FlightModel, seeds=None):
+    """The flight software of the ``sensors:`` and ``navigation:`` sections, or None when the file has neither.
+
+    Parameters
+    ----------
+    loaded : LoadedRocket
+        The validated rocket file.
+    model : FlightModel
+        Its built model (for the geometry, the plant's step and the site).
+    seeds : int or sequence of int, optional
+        The sensor-noise seed of every flight (default: ``sensors.seed`` for a single flight).
+
+    Returns
+    -------
+    FlightSoftware or None
+    """
+    from .gnc.registry import NAVIGATION, SENSORS
+    from .gnc.software import FlightSoftware, WiringError
+
+    c = loaded.config
+    if c.sensors is None and c.navigation is None:
+        return None
+    blocks = []
+    if c.sensors is not None:
+        s = c.sensors
+        if seeds is None:
+            seeds = s.seed
+        for key in ("imu", "barometer", "gps", "magnetometer"):
+            cfg = getattr(s, key)
+            if cfg is not None:
+                blocks.append(_sensor_block(loaded, model, key, cfg, seeds))
+        for i, cfg in enumerate(s.custom):
+            where = ("sensors", "custom", i)
+            if cfg.rate_hz > 1.0 / model.settings.dt + 1e-9:
+                raise loaded.error(f"{cfg.rate_hz:g} Hz is above the plant's rate limit, 1/dt = "
+                                   f"{1.0 / model.settings.dt:g} Hz", *where, "rate_hz")
+            try:
+                blocks.append(SENSORS.create(cfg.type, cfg.name, cfg.rate_hz, **cfg.params))
+            except RegistryError as exc:
+                raise loaded.error(str(exc), *where, "type") from None
+            except (TypeError, ValueError) as exc:
+                raise loaded.error(f"sensor {cfg.name!r} ({cfg.type}) cannot be built: {exc}", *where, "type") from None
+    if c.navigation is not None:
+        nav = c.navigation
+        if nav.rate_hz > 1.0 / model.settings.dt + 1e-9:
+            raise loaded.error(f"{nav.rate_hz:g} Hz is above the plant's rate limit, 1/dt = "
+                               f"{1.0 / model.settings.dt:g} Hz", "navigation", "rate_hz")
+        try:
+            blocks.append(NAVIGATION.create(nav.type, "navigation", nav.rate_hz, **nav.params))
+        except RegistryError as exc:
+            raise loaded.error(str(exc), "navigation", "type") from None
+        except (TypeError, ValueError) as exc:
+            raise loaded.error(f"navigation ({nav.type}) cannot be built: {exc}", "navigation", "type") from None
+    try:
+        return FlightSoftware(blocks)
+    except WiringError as exc:
+        raise loaded.error(str(exc), "navigation" if c.navigation is not None else "sensors") from None
+
+
+def load_flight(path: str | Path):
+    """Read a rocket file: its :class:`FlightModel` and its flight software (None without sensors or navigation)."""
+    loaded = load_rocket_file(path)
+    model = build_model(loaded)
+    return model, build_flight_software(loaded, model)

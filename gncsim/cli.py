@@ -51,18 +51,18 @@ def fly(
 
     out_dir = out if out is not None else Path("flights") / rocket.stem
     try:
-        from .build import load_model
+        from .build import load_flight
         from .outputs import StagedFolder
 
         folder = StagedFolder(out_dir, "--out") if (not no_log or plots or kml) else None  # refused before flying
-        model = load_model(rocket)
+        model, software = load_flight(rocket)
     except GncsimInputError as exc:
         _fail_input(exc)
     from .analysis.report import flight_table
     from .build import build_plant
     from .flight.simulation import simulate
 
-    result = simulate(build_plant(model))
+    result = simulate(build_plant(model), software)
     summary = result.summary()
     written = []
     if folder is not None:
@@ -147,11 +147,12 @@ def validate(rocket: Path = typer.Argument(..., help="Rocket file, or Monte Carl
     try:
         if _file_kind(rocket) != "rocket":
             rocket = _validate_dispersions(rocket)  # then the rocket file it names, as below
-        from .build import build_model
+        from .build import build_flight_software, build_model
         from .config.loader import load_rocket_file
 
         loaded = load_rocket_file(rocket)
         model = build_model(loaded)
+        build_flight_software(loaded, model)  # sensors and navigation, checked against the rocket
         r = model.rocket
         margins = {which: r.static_margin(0.3, mass) for which, mass in (("wet", r.mass.wet_mass), ("dry", r.mass.dry_mass))}
         for which, margin in margins.items():
@@ -278,7 +279,7 @@ def compare(
     try:
         from .analysis.compare import check_time_offset, compare_flight, comparison_table, plot_comparison
         from .analysis.measured_log import load_measured_log, parse_column_mapping
-        from .build import build_plant, load_model
+        from .build import build_plant, load_flight
         from .flight.simulation import simulate
         from .outputs import StagedFolder
 
@@ -286,8 +287,8 @@ def compare(
         folder = StagedFolder(out_dir, "--out")  # refused before flying
         mapping = parse_column_mapping(columns) if columns else None
         measured = load_measured_log(log, mapping, preset=preset)
-        model = load_model(rocket)
-        result = simulate(build_plant(model))
+        model, software = load_flight(rocket)
+        result = simulate(build_plant(model), software)
         cmp = compare_flight(result, measured, time_offset_s=time_offset)
     except GncsimInputError as exc:
         _fail_input(exc)

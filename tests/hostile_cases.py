@@ -244,9 +244,17 @@ def number_fields(model=None) -> list[NumberField]:
     return out
 
 
+def calisto_sensors_data() -> dict:
+    """rockets/calisto_sensors.yaml (Calisto with its sensors and navigation) as data, with absolute data paths."""
+    data = calisto_data()
+    extra = _load(ROCKETS / "calisto_sensors.yaml")
+    data.update({k: copy.deepcopy(extra[k]) for k in ("sensors", "navigation")})
+    return data
+
+
 def rocket_with(field: NumberField, value) -> dict:
     """Calisto's data with ``value`` at ``field`` (and what the field needs around it)."""
-    data = calisto_data()
+    data = calisto_sensors_data() if field.path[0] in ("sensors", "navigation") else calisto_data()
     min_items = {field.path[:-1]: field.min_items} if isinstance(field.path[-1], int) else None
     if "inertia" in field.path:
         base = list(data["mass"][field.path[1]]["inertia"])

@@ -19,6 +19,7 @@ from pydantic.json_schema import SkipJsonSchema
 from pydantic_core import PydanticCustomError
 
 from .dispersions import DispersionsConfig
+from .sensors import NavigationConfig, SensorsConfig
 
 __all__ = [
     "RocketFile", "BodyConfig", "NoseConfig", "TailConfig", "FinSetConfig", "MassState", "MassConfig",
@@ -392,5 +393,8 @@ class RocketFile(_Strict):
     environment: EnvironmentConfig
     aero: AeroConfig = AeroConfig()
     simulation: SimulationConfig = SimulationConfig()
+    sensors: SensorsConfig | None = Field(None, description="Sensors of the flight software (IMU, barometer, GPS, "
+                                                           "magnetometer, a team's own).")
+    navigation: NavigationConfig | None = Field(None, description="Navigation: 'truth' or a team's own filter.")
     dispersions: DispersionsConfig | None = Field(
         None, description="Uncertain parameters for `gncsim montecarlo` (docs/montecarlo.md).")

@@ -183,6 +183,7 @@ class Magnetometer(SensorBlock):
         if np.linalg.cond(self.soft_iron) > 1e8:
             raise ValueError(f"magnetometer {name!r}: the soft-iron matrix is singular (condition number "
                              f"{np.linalg.cond(self.soft_iron):.3g})")
+        self.soft_iron_inverse = np.linalg.inv(self.soft_iron)
         self.hard_iron = np.asarray(hard_iron_nT, dtype=float).reshape(3)
         self.disturbance = np.asarray(disturbance_nT, dtype=float).reshape(3)
         self.sigma = np.broadcast_to(np.asarray(noise_nT, dtype=float), (3,)).copy()
@@ -198,7 +199,7 @@ class Magnetometer(SensorBlock):
 
     def step(self, t, inputs):
         """One raw (uncompensated) sample of eq. (25) for every flight."""
-        m = distort(self.true_field_body(inputs["truth"]), self.soft_iron, self.hard_iron, self.disturbance)
+        m = (self.true_field_body(inputs["truth"]) + self.disturbance) @ self.soft_iron_inverse.T + self.hard_iron
         m = m + self.sigma * self.noise.normal(3)
         return {"mag": MagnetometerSample(t, quantise(m, self.resolution))}
 

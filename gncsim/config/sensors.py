@@ -1,0 +1,194 @@
+"""The ``sensors:`` and ``navigation:`` sections of the rocket file (strict, bounded, like the rest).
+
+Each built-in sensor kind has its own key (at most one of each; a team with
+more writes them under ``custom``). ``type`` is the registered block type
+(:data:`gncsim.gnc.registry.SENSORS`) or a team's own class by its Python
+path ``package.module:Class``, which then receives the same fields as keyword
+arguments. Units are in the field names: ``_deg_per_s``, ``_deg_per_rt_h``
+(°/√h), ``_mps_per_rt_h`` (m/s/√h), ``_mps2``, ``_pa``, ``_nT``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated
+
+import numpy as np
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator
+
+__all__ = ["GyroConfig", "AccelerometerConfig", "ImuConfig", "BarometerConfig", "GpsConfig", "MagnetometerConfig",
+           "CustomSensorConfig", "SensorsConfig", "NavigationConfig", "MAX_SENSOR_RATE_HZ"]
+
+MAX_SENSOR_RATE_HZ = 10_000.0
+"""Highest sample rate the schema takes, Hz (1 / the smallest dt); the builder also refuses a rate above 1/dt."""
+
+_TYPE_PATTERN = r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$|^[A-Za-z_]\w*$"
+
+
+def _whole_number(v):
+    if isinstance(v, float) and v.is_integer() and abs(v) < 2**63:
+        return int(v)
+    return v
+
+
+_Integer = Annotated[int, BeforeValidator(_whole_number)]
+_Rate = Annotated[float, Field(gt=0, le=MAX_SENSOR_RATE_HZ)]
+_Scale = Annotated[float, Field(ge=-0.5, le=0.5)]
+_Noise = Annotated[float, Field(ge=0, le=1e6)]
+_Offset = Annotated[float, Field(ge=-10, le=10)]
+_Station = Annotated[float, Field(ge=0, le=100)]
+
+
+def _triple(description: str, default=(0.0, 0.0, 0.0)):
+    return Field(list(default), min_length=3, max_length=3, description=description)
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, strict=True, allow_inf_nan=False)
+
+
+class GyroConfig(_Strict):
+    """Gyroscope errors, eq. (22), per axis (x, y, z)."""
+
+    scale_factor: list[_Scale] = _triple("Scale factor SF of each axis (0.01: +1 %).")
+    bias_deg_per_s: list[Annotated[float, Field(ge=-100, le=100)]] = _triple("Constant bias b_g, °/s.")
+    arw_deg_per_rt_h: list[Annotated[float, Field(ge=0, le=1000)]] = _triple("Angular random walk, °/√h (white-noise σ = ARW/√Δt per sample).")
+    bias_instability_deg_per_h: list[Annotated[float, Field(ge=0, le=1e5)]] = _triple("Standard deviation of the slowly varying (Gauss-Markov) bias, °/h; 0: none.")
+    bias_correlation_time_s: Annotated[float, Field(gt=0, le=1e5)] = Field(
+        300.0, description="Correlation time of the Gauss-Markov bias, s.")
+    range_deg_per_s: Annotated[float, Field(gt=0, le=1e5)] = Field(
+        2000.0, description="Measurement range: each axis saturates at ±range, °/s.")
+    resolution_deg_per_s: Annotated[float, Field(ge=0, le=100)] = Field(0.0, description="Output quantum, °/s; 0: none.")
+
+
+class AccelerometerConfig(_Strict):
+    """Accelerometer errors, eq. (24), per axis (x, y, z)."""
+
+    scale_factor: list[_Scale] = _triple("Scale factor SF of each axis (0.01: +1 %).")
+    bias_mps2: list[Annotated[float, Field(ge=-100, le=100)]] = _triple("Constant bias b_a, m/s².")
+    vrw_mps_per_rt_h: list[Annotated[float, Field(ge=0, le=1000)]] = _triple("Velocity random walk, m/s/√h (white-noise σ = VRW/√Δt per sample).")
+    bias_instability_mps2: list[Annotated[float, Field(ge=0, le=100)]] = _triple("Standard deviation of the slowly varying (Gauss-Markov) bias, m/s²; 0: none.")
+    bias_correlation_time_s: Annotated[float, Field(gt=0, le=1e5)] = Field(
+        300.0, description="Correlation time of the Gauss-Markov bias, s.")
+    range_mps2: Annotated[float, Field(gt=0, le=1e5)] = Field(
+        16 * 9.80665, description="Measurement range: each axis saturates at ±range, m/s² (default ±16 g).")
+    resolution_mps2: Annotated[float, Field(ge=0, le=10)] = Field(0.0, description="Output quantum, m/s²; 0: none.")
+
+
+class _Mounted(_Strict):
+    station: _Station = Field(description="Mounting station, m from the nose tip (inside the body).")
+    offset: list[_Offset] = Field([0.0, 0.0], min_length=2, max_length=2,
+                                  description="Lateral mounting position [y, z] in body axes, m (inside the body).")
+
+
+class ImuConfig(_Mounted):
+    """Strapdown IMU: gyroscope (eq. (22)) and accelerometer (eqs. (23)-(24)) at its mounting point."""
+
+    type: str = Field("imu", pattern=_TYPE_PATTERN, description="'imu' or a Python path 'package.module:Class'.")
+    rate_hz: _Rate = Field(100.0, description="Output rate, Hz.")
+    gyro: GyroConfig = GyroConfig()
+    accelerometer: AccelerometerConfig = AccelerometerConfig()
+
+
+class BarometerConfig(_Strict):
+    """Static-pressure sensor; altitude from pressure as flight computers compute it."""
+
+    type: str = Field("barometer", pattern=_TYPE_PATTERN, description="'barometer' or a Python path.")
+    rate_hz: _Rate = Field(50.0, description="Output rate, Hz.")
+    noise_pa: Annotated[float, Field(ge=0, le=10_000)] = Field(0.0, description="White-noise standard deviation, Pa.")
+    bias_pa: Annotated[float, Field(ge=-10_000, le=10_000)] = Field(0.0, description="Constant bias, Pa.")
+    resolution_pa: Annotated[float, Field(ge=0, le=1000)] = Field(0.0, description="Output quantum, Pa; 0: none.")
+    lag_s: Annotated[float, Field(ge=0, le=10)] = Field(0.0, description="First-order lag time constant, s; 0: none.")
+    reference_samples: Annotated[_Integer, Field(ge=1, le=100_000)] = Field(
+        10, description="Pad samples averaged for the ground reference pressure.")
+
+
+class GpsConfig(_Strict):
+    """GPS receiver."""
+
+    type: str = Field("gps", pattern=_TYPE_PATTERN, description="'gps' or a Python path.")
+    rate_hz: Annotated[float, Field(ge=0.1, le=25)] = Field(10.0, description="Output rate, Hz.")
+    horizontal_accuracy_m: Annotated[float, Field(ge=0, le=1000)] = Field(
+        2.5, description="Position noise σ on East and on North, m.")
+    vertical_accuracy_m: Annotated[float, Field(ge=0, le=1000)] = Field(5.0, description="Position noise σ on Up, m.")
+    velocity_accuracy_mps: Annotated[float, Field(ge=0, le=100)] = Field(0.1, description="Velocity noise σ per axis, m/s.")
+    output_probability: Annotated[float, Field(ge=0, le=1)] = Field(1.0, description="Probability that a fix is output.")
+    latency_s: Annotated[float, Field(ge=0, le=2)] = Field(0.0, description="Age of a fix when it is output, s.")
+    max_speed_mps: Annotated[float, Field(gt=0, le=10_000)] = Field(515.0, description="Loss of lock above this speed, m/s (COCOM: 515).")
+    max_altitude_m: Annotated[float, Field(gt=0, le=1e6)] = Field(
+        18_000.0, description="Loss of lock above this altitude above sea level, m (COCOM: 18 000).")
+    station: _Station | None = Field(None, description="Antenna station, m from the nose tip; default: at the CG.")
+    offset: list[_Offset] = Field([0.0, 0.0], min_length=2, max_length=2, description="Antenna lateral position [y, z], m.")
+
+
+class MagnetometerConfig(_Strict):
+    """Three-axis magnetometer, eqs. (25)-(26); the Earth field from the World Magnetic Model at the site and date."""
+
+    type: str = Field("magnetometer", pattern=_TYPE_PATTERN, description="'magnetometer' or a Python path.")
+    rate_hz: _Rate = Field(50.0, description="Output rate, Hz.")
+    soft_iron: list[list[Annotated[float, Field(ge=-10, le=10)]]] = Field(
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], min_length=3, max_length=3,
+        description="Soft-iron matrix S_I (3×3, non-singular).")
+    hard_iron_nT: list[Annotated[float, Field(ge=-1e6, le=1e6)]] = _triple("Hard-iron bias b_HI, nT.")
+    disturbance_nT: list[Annotated[float, Field(ge=-1e6, le=1e6)]] = _triple("External field m_e in body axes, nT.")
+    noise_nT: Annotated[float, Field(ge=0, le=1e5)] = Field(0.0, description="White-noise σ m_i per axis, nT.")
+    resolution_nT: Annotated[float, Field(ge=0, le=1e4)] = Field(0.0, description="Output quantum, nT; 0: none.")
+
+    @field_validator("soft_iron")
+    @classmethod
+    def _non_singular(cls, v):
+        if any(len(row) != 3 for row in v):
+            raise ValueError("soft_iron must be a 3×3 matrix (three rows of three numbers)")
+        m = np.array(v, dtype=float)
+        cond = np.linalg.cond(m)
+        if not np.isfinite(cond) or cond > 1e8:
+            raise ValueError(f"the soft-iron matrix is singular (determinant {np.linalg.det(m):.3g}): "
+                             "eq. (25) needs its inverse")
+        return v
+
+
+def _param_value(v):
+    """A constructor argument of a user block: a finite number within ±1e9, a list of them, text or true/false."""
+    def number(x):
+        if isinstance(x, bool) or not isinstance(x, (int, float)):
+            return False
+        return math.isfinite(x) and abs(x) <= 1e9
+
+    if isinstance(v, (bool, str)) or number(v):
+        return v
+    if isinstance(v, list) and len(v) <= 64 and all(number(x) for x in v):
+        return v
+    raise ValueError("a parameter must be a finite number within ±1e9, a list of at most 64 such numbers, text "
+                     f"or true/false, got {v!r}"[:200])
+
+
+_ParamValue = Annotated[object, BeforeValidator(_param_value)]
+
+
+class CustomSensorConfig(_Strict):
+    """A team's own sensor block, by its Python path; ``params`` are passed to its constructor."""
+
+    params: dict[str, _ParamValue] = Field(default_factory=dict, description="Keyword arguments of the constructor.")
+    rate_hz: _Rate = Field(description="Output rate, Hz.")
+    name: str = Field(pattern=r"^[A-Za-z_]\w*$", description="Block name (unique).")
+    type: str = Field(pattern=_TYPE_PATTERN, description="A registered sensor type or 'package.module:Class'.")
+
+
+class SensorsConfig(_Strict):
+    """The sensors of the flight software (each has its own schedule, paper section VI.A)."""
+
+    seed: Annotated[_Integer, Field(ge=0, le=2**32 - 1)] = Field(
+        0, description="Seed of the sensor noise; each flight and sensor draws its own stream from it.")
+    imu: ImuConfig | None = None
+    barometer: BarometerConfig | None = None
+    gps: GpsConfig | None = None
+    magnetometer: MagnetometerConfig | None = None
+    custom: list[CustomSensorConfig] = Field(default_factory=list, max_length=16)
+
+
+class NavigationConfig(_Strict):
+    """The navigation block: ``truth`` (the true state) or a team's own filter by its Python path."""
+
+    type: str = Field("truth", pattern=_TYPE_PATTERN, description="'truth' or a Python path 'package.module:Class'.")
+    rate_hz: _Rate = Field(100.0, description="Output rate, Hz.")
+    params: dict[str, _ParamValue] = Field(default_factory=dict, description="Keyword arguments of a user class.")
