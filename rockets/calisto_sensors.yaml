@@ -70,7 +70,7 @@ simulation:
 # Flight software: the example sensors of the paper (section VI). Stations from the nose tip.
 sensors:
   seed: 2026                        # each flight and sensor draws its own noise stream from it
-  imu:                              # eqs. (22)-(24), in the avionics bay
+  imu:                              # eqs. (22)–(24), in the avionics bay
     rate_hz: 100
     station: 1.0
     offset: [0.02, 0.0]

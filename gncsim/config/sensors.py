@@ -82,7 +82,7 @@ class _Mounted(_Strict):
 
 
 class ImuConfig(_Mounted):
-    """Strapdown IMU: gyroscope (eq. (22)) and accelerometer (eqs. (23)-(24)) at its mounting point."""
+    """Strapdown IMU: gyroscope (eq. (22)) and accelerometer (eqs. (23)–(24)) at its mounting point."""
 
     type: str = Field("imu", pattern=_TYPE_PATTERN, description="'imu' or a Python path 'package.module:Class'.")
     rate_hz: _Rate = Field(100.0, description="Output rate, Hz.")
@@ -122,7 +122,7 @@ class GpsConfig(_Strict):
 
 
 class MagnetometerConfig(_Strict):
-    """Three-axis magnetometer, eqs. (25)-(26); the Earth field from the World Magnetic Model at the site and date."""
+    """Three-axis magnetometer, eqs. (25)–(26); the Earth field from the World Magnetic Model at the site and date."""
 
     type: str = Field("magnetometer", pattern=_TYPE_PATTERN, description="'magnetometer' or a Python path.")
     rate_hz: _Rate = Field(50.0, description="Output rate, Hz.")
