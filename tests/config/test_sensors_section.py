@@ -91,3 +91,13 @@ def test_the_example_builds_every_sensor_with_its_values(tmp_path):
     assert blocks["magnetometer"].hard_iron.tolist() == [30, -20, 15]
     assert blocks["gps"].output_probability == 0.95
     assert int(imu.seeds[0]) == 2026
+
+
+def test_fly_flies_the_example_with_its_flight_software(tmp_path):
+    from hostile_cases import ROCKETS
+    import json
+
+    out = invoke(["fly", ROCKETS / "calisto_sensors.yaml", "--json", "--out", tmp_path / "flight"], cwd=tmp_path)
+    assert out.code == 0, out.stderr
+    summary = json.loads(out.stdout)
+    assert summary["status"] == "ok" and 3000 < summary["apogee_m"] < 3600
