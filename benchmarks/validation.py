@@ -270,12 +270,13 @@ def render(cases: list[dict]) -> str:
         "  (RocketPy −0.135). The flight is near vertical in both; gncsim's apogee and apogee time",
         f"  differ from RocketPy's by {_pct(_rel(*ndrt['rows']['apogee_m'][1:]))} and "
         f"{_pct(_rel(*ndrt['rows']['apogee_time_s'][1:]))}.",
-        "* **Landing time and speed** depend on the parachute model: gncsim, like RocketPy, opens a",
+        "* **Landing time and speed** depend on the parachute model: by default gncsim opens a",
         "  canopy fully after its delay with no inflation transient, so the NDRT main parachute",
-        "  gives a short acceleration peak that a real canopy does not.",
+        "  gives a short acceleration peak that a real canopy does not (see *Opening loads*).",
         "* The NDRT log's time zero is the altimeter's, not necessarily ignition; no offset is",
         "  applied (`gncsim compare` has `time_offset_s` for that).",
         "",
+        *MODEL_NOTES,
         "## Reproducing",
         "",
         "```",
@@ -285,6 +286,44 @@ def render(cases: list[dict]) -> str:
         "",
     ]
     return "\n".join(out)
+
+
+#: Measured once with the commands they quote; they do not depend on the validation flights above.
+MODEL_NOTES = [
+    "## Opening loads",
+    "",
+    "A parachute with `inflation:` opens over a filling time t_f (or a filling distance over the",
+    "airspeed at the opening). Its drag area grows as C_D S (t/t_f)^n from the canopy it replaces,",
+    "and it carries the air mass m_a = k_a ρ (4/3) π R³ (default R = √(C_D S / (1.4 π)),",
+    "k_a = 1), growing as the cube of its diameter. The momentum balance of rocket and air is",
+    "(m + m_a) dv/dt = F_D + m g − (v − w) dm_a/dt: the air the canopy takes in is brought to its",
+    "speed. The summary gives, per parachute, the peak riser force m |dv/dt − g| from the start of",
+    "its opening to the next one (`peak_opening_force_n`) and that force over the rocket's mass",
+    "(`peak_opening_deceleration_mps2`). `tests/dynamics/test_canopy.py` checks the peak against",
+    "Pflanz's closed form (Knacke, NWC TP 6575, sect. 5) for n = 1, 2, 6 and ballistic parameters",
+    "from 0.04 to 2.3 (within 0.2 %), and the captured air against the inelastic-capture speed",
+    "m v0 / (m + m_a) (within 1e-5).",
+    "",
+    "NDRT 2020, main parachute (C_D S = 16.05 m², opening at 167.6 m under the drogue at about",
+    "23 m/s; `python benchmarks/opening_loads.py`):",
+    "",
+    "| main opening | peak riser force | peak deceleration | landing time |",
+    "|---|---|---|---|",
+    "| instant step (default; before) | 7540 N | 361.7 m/s² (‖a‖ 351.9) | 90.22 s |",
+    "| t_f = 0.1 s, no added mass | 3134 N | 150.3 m/s² | 89.99 s |",
+    "| t_f = 0.1 s, k_a = 1 | 6010 N | 288.3 m/s² | 90.06 s |",
+    "| t_f = 0.3 s, k_a = 1 | 2566 N | 123.1 m/s² | 89.81 s |",
+    "| 24.4 m (8 D0), no added mass | 1154 N | 55.3 m/s² | 88.81 s |",
+    "| 24.4 m (8 D0), k_a = 1 | 1317 N | 63.2 m/s² | 89.14 s |",
+    "",
+    "RocketPy 1.13 reports 187 m/s². It steps the drag area too, and divides the drag by m + m_a",
+    "with m_a fixed from the open canopy (about 17 kg for its 1.5 m default radius): 7540 N /",
+    "(20.9 + 17) kg ≈ 199 m/s² less gravity. It has no intake term (v − w) dm_a/dt, which is why a",
+    "step with added mass lowers its peak, while in gncsim added mass only acts through an opening",
+    "of finite length, and raises the peak there. A shock cord should be sized on an opening with a",
+    "filling time or distance measured or taken from Knacke for the canopy type.",
+    "",
+]
 
 
 def main(argv: list[str] | None = None) -> Path:

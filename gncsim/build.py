@@ -28,7 +28,7 @@ from .flight.plant import Plant
 from .vehicle.geometry import FinSet, Nose, RocketGeometry, Transition
 from .vehicle.mass import MassModel
 from .vehicle.motor import ThrustCurve, load_thrust_curve
-from .vehicle.parachute import Parachute
+from .vehicle.parachute import Inflation, Parachute
 
 __all__ = ["AERO_SOURCES", "ATMOSPHERE_MODELS", "build_geometry", "build_aero", "datcom_grid", "build_motor",
            "build_mass", "build_parachutes", "datcom_tables", "locate_error", "build_environment", "build_model",
@@ -204,7 +204,12 @@ def build_parachutes(cfg: RocketFile) -> tuple[Parachute, ...]:
         else:
             kind, value = "apogee", 0.0
         cda = p.cd_area if p.cd_area is not None else p.cd * math.pi * p.diameter**2 / 4.0
-        out.append(Parachute(p.name, cda, kind, value, p.delay, p.mass))
+        inflation = None
+        if p.inflation is not None:
+            f = p.inflation
+            inflation = Inflation(f.time or 0.0, f.distance or 0.0, f.exponent, f.added_mass_coefficient,
+                                  f.radius if f.radius is not None else Inflation.default_radius(cda))
+        out.append(Parachute(p.name, cda, kind, value, p.delay, p.mass, inflation))
     return tuple(out)
 
 

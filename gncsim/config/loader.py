@@ -403,6 +403,8 @@ def check_consistency(loaded: LoadedRocket, check_files: bool = True) -> None:
         has_pair = p.cd is not None and p.diameter is not None
         if has_area == has_pair or (not has_pair and (p.cd is not None or p.diameter is not None)):
             raise err("give cd_area, or both cd and diameter", "parachutes", k)
+        if p.inflation is not None and (p.inflation.time is None) == (p.inflation.distance is None):
+            raise err("give the filling time or the filling distance", "parachutes", k, "inflation")
         total_chute_mass += p.mass
     if total_chute_mass >= dry.mass:
         raise err("parachute masses add up to more than the dry mass", "parachutes")

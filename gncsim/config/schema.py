@@ -22,7 +22,7 @@ from .dispersions import DispersionsConfig
 
 __all__ = [
     "RocketFile", "BodyConfig", "NoseConfig", "TailConfig", "FinSetConfig", "MassState", "MassConfig",
-    "MotorConfig", "ParachuteConfig", "AltitudeTrigger", "AfterTrigger", "SiteConfig", "RailConfig",
+    "MotorConfig", "ParachuteConfig", "InflationConfig", "AltitudeTrigger", "AfterTrigger", "SiteConfig", "RailConfig",
     "WindConfig", "TurbulenceConfig", "AtmosphereConfig", "EnvironmentConfig", "DragCurveConfig",
     "AeroConfig", "DatcomGridConfig", "SimulationConfig", "UNION_TAGS", "MAX_FLIGHT_STEPS",
 ]
@@ -208,6 +208,22 @@ def _trigger_kind(v) -> str | None:
     return None
 
 
+class InflationConfig(_Strict):
+    """Canopy inflation: the drag area grows over a filling time (or distance) and the canopy takes in air."""
+
+    time: Annotated[float, Field(gt=0, le=60)] | None = Field(
+        None, description="Filling time t_f from the start of the opening to the full drag area, s.")
+    distance: Annotated[float, Field(gt=0, le=1000)] | None = Field(
+        None, description="Filling distance, m: t_f is this over the airspeed at the opening (Knacke's canopy fill "
+                          "constant times the nominal diameter, about 8 D0 for a solid flat circular canopy).")
+    exponent: Annotated[float, Field(ge=1, le=12)] = Field(
+        1.0, description="Growth law of the drag area, C_D S(t) = C_D S (t / t_f)^exponent (1: linear).")
+    added_mass_coefficient: Annotated[float, Field(ge=0, le=5)] = Field(
+        1.0, description="k_a of the added air mass m_a = k_a ρ (4/3) π R³ of the open canopy (0: none).")
+    radius: Annotated[float, Field(gt=0, le=50)] | None = Field(
+        None, description="Inflated canopy radius R, m. Default √(C_D S / (1.4 π)), a hemispherical canopy's C_D of 1.4.")
+
+
 class ParachuteConfig(_Strict):
     """One parachute of the ordered deployment sequence."""
 
@@ -222,7 +238,10 @@ class ParachuteConfig(_Strict):
                        Discriminator(_trigger_kind, custom_error_type="trigger",
                                      custom_error_message="trigger must be 'apogee', {altitude: m} or {after: s}")] = Field(
         description="'apogee', {altitude: m AGL on descent} or {after: s after the previous event}.")
-    delay: Annotated[float, Field(ge=0, le=60)] = Field(0.0, description="Time from trigger to a fully open canopy, s.")
+    delay: Annotated[float, Field(ge=0, le=60)] = Field(0.0, description="Time from trigger to a fully open canopy, s "
+                                                                         "(with inflation: to the start of the opening).")
+    inflation: InflationConfig | None = Field(
+        None, description="Canopy inflation and added mass; absent: the drag area steps to its full value at the opening.")
 
 
 # ======================================================================== environment

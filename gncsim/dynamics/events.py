@@ -68,14 +68,14 @@ def detect_event(phase, x, x_new, prm, aux):
 
 
 @njit(cache=True)
-def locate(kind, value, t, x, h, phase, cda, prm, aux, tab, delta, act, out, diag0):
+def locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, out, diag0):
     """Step size in (0, h] at which event ``kind`` crosses zero (Illinois false position).
 
     Leaves the state at that instant in ``out`` and returns the step size.
     """
     g_lo = event_value(kind, x, prm, aux, value)
     lo, hi = 0.0, h
-    rk4_step(t, x, h, phase, cda, prm, tab, delta, act, out, diag0)
+    rk4_step(t, x, h, phase, aux, prm, tab, delta, act, out, diag0)
     g_hi = event_value(kind, out, prm, aux, value)
     side = 0
     hm = hi
@@ -86,7 +86,7 @@ def locate(kind, value, t, x, h, phase, cda, prm, aux, tab, delta, act, out, dia
             hm = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
         if hm <= lo or hm >= hi:
             hm = 0.5 * (lo + hi)
-        rk4_step(t, x, hm, phase, cda, prm, tab, delta, act, out, diag0)
+        rk4_step(t, x, hm, phase, aux, prm, tab, delta, act, out, diag0)
         gm = event_value(kind, out, prm, aux, value)
         if abs(gm) < 1e-10 or hi - lo < 1e-10:
             break
@@ -104,7 +104,7 @@ def locate(kind, value, t, x, h, phase, cda, prm, aux, tab, delta, act, out, dia
 
 
 @njit(cache=True)
-def liftoff_in_step(t, x, h, cda, prm, aux, tab, delta, act, x_new, diag0, dx, diag):
+def liftoff_in_step(t, x, h, prm, aux, tab, delta, act, x_new, diag0, dx, diag):
     """Whether the rocket, held on the pad at the step start, lifts off inside the step.
 
     Lift-off is the instant the along-rail force (thrust minus the weight
@@ -113,23 +113,23 @@ def liftoff_in_step(t, x, h, cda, prm, aux, tab, delta, act, x_new, diag0, dx, d
     """
     if aux[A_LIFTOFF] == aux[A_LIFTOFF] or x[3] > 0.0 or not (diag0[D_RAIL_ACCEL] < 0.0):
         return False
-    derivatives(t + h, x_new, L.RAIL, cda, prm, tab, delta, act, dx, diag)
+    derivatives(t + h, x_new, L.RAIL, aux, prm, tab, delta, act, dx, diag)
     return diag[D_RAIL_ACCEL] > 0.0
 
 
 @njit(cache=True)
-def locate_liftoff(t, x, h, cda, prm, tab, delta, act, out, diag0, dx, diag):
+def locate_liftoff(t, x, h, prm, aux, tab, delta, act, out, diag0, dx, diag):
     """Step size in (0, h] at which the held rocket's along-rail acceleration crosses zero (Illinois).
 
     Leaves the state at that instant in ``out`` and returns the step size.
     """
     lo, hi = 0.0, h
     g_lo = -1.0
-    rk4_step(t, x, h, L.RAIL, cda, prm, tab, delta, act, out, diag0)
-    derivatives(t + h, out, L.RAIL, cda, prm, tab, delta, act, dx, diag)
+    rk4_step(t, x, h, L.RAIL, aux, prm, tab, delta, act, out, diag0)
+    derivatives(t + h, out, L.RAIL, aux, prm, tab, delta, act, dx, diag)
     g_hi = diag[D_RAIL_ACCEL]
     # the start value: the unclamped acceleration at the step start
-    derivatives(t, x, L.RAIL, cda, prm, tab, delta, act, dx, diag)
+    derivatives(t, x, L.RAIL, aux, prm, tab, delta, act, dx, diag)
     g_lo = diag[D_RAIL_ACCEL]
     side = 0
     hm = hi
@@ -137,8 +137,8 @@ def locate_liftoff(t, x, h, cda, prm, tab, delta, act, out, diag0, dx, diag):
         hm = (lo * g_hi - hi * g_lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
         if hm <= lo or hm >= hi:
             hm = 0.5 * (lo + hi)
-        rk4_step(t, x, hm, L.RAIL, cda, prm, tab, delta, act, out, diag0)
-        derivatives(t + hm, out, L.RAIL, cda, prm, tab, delta, act, dx, diag)
+        rk4_step(t, x, hm, L.RAIL, aux, prm, tab, delta, act, out, diag0)
+        derivatives(t + hm, out, L.RAIL, aux, prm, tab, delta, act, dx, diag)
         gm = diag[D_RAIL_ACCEL]
         if abs(gm) < 1e-12 or hi - lo < 1e-12:
             break

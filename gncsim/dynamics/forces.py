@@ -14,11 +14,12 @@ import math
 from numba import njit
 
 from . import layout as L
+from .bookkeeping import A_CDA, A_CDA0, A_FILL_T, A_OPEN_IDX, A_OPEN_T, A_VOL0
 from .interpolation import interp1, interp2
 
 __all__ = [
     "thrust_at", "next_thrust_breakpoint", "gravity_body", "body_aero", "fin_aero", "aero_forces",
-    "actuator_force", "parachute_force",
+    "actuator_force", "parachute_force", "canopy",
 ]
 
 _INF = 1.0e300
@@ -202,3 +203,44 @@ def parachute_force(vx, vy, vz, wx, wy, wz, rho, cda):
     vr = math.sqrt(vrx * vrx + vry * vry + vrz * vrz)
     k = -0.5 * rho * cda * vr
     return k * vrx, k * vry, k * vrz, vr
+
+
+@njit(cache=True, inline="always")
+def canopy(t, prm, aux):
+    """Drag area (m²), added-air volume (m³) and its rate (m³/s) of the open canopy at ``t``.
+
+    The opening of parachute k starts at ``aux[A_OPEN_T]`` and lasts the filling time
+    t_f = ``aux[A_FILL_T]`` (0: an instant step, or an opening that is over). With τ = (t − t_open)/t_f clipped to [0, 1]
+    and the inflation fraction φ = τⁿ (n the parachute's filling exponent), the drag area
+    and the volume of air the canopy carries grow from those of the canopy it replaces
+    (S₀, V₀) to its own (S₁, V₁)::
+
+        C_D S(t) = S₀ + (S₁ − S₀) φ,    V(t) = V₀ + (V₁ − V₀) φ^{3/2}
+
+    (the volume goes as the cube of the inflated diameter, the drag area as its square).
+    """
+    cda1 = aux[A_CDA]
+    k = int(aux[A_OPEN_IDX])
+    if k < 0:
+        return cda1, 0.0, 0.0
+    base = L.P_INFLATION0 + L.INFLATION_STRIDE * k
+    vol1 = prm[base + 3]
+    tf = aux[A_FILL_T]
+    if tf <= 0.0:
+        return cda1, vol1, 0.0
+    # the phase machine ends the opening (fill time set to 0) at the step that reaches its end, so
+    # the last step of the opening sees the growth law up to τ = 1 and the next one the open canopy
+    tau = (t - aux[A_OPEN_T]) / tf
+    if tau > 1.0:
+        tau = 1.0
+    if tau < 0.0:
+        tau = 0.0
+    n = prm[base + 2]
+    phi = tau ** n
+    cda0 = aux[A_CDA0]
+    vol0 = aux[A_VOL0]
+    cda = cda0 + (cda1 - cda0) * phi
+    vol = vol0 + (vol1 - vol0) * phi ** 1.5
+    # dV/dt = 1.5 n (V1 − V0) τ^(1.5 n − 1) / t_f, finite at τ = 0 for n ≥ 2/3
+    dvol = 1.5 * n * (vol1 - vol0) * tau ** (1.5 * n - 1.0) / tf
+    return cda, vol, dvol

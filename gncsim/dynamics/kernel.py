@@ -26,7 +26,7 @@ from numba import njit
 
 from . import layout as L
 from .bookkeeping import (A_AFTER_T, A_APOGEE, A_CDA, A_DONE, A_LAST_LOG, A_LIFTOFF, A_NEXT_CHUTE, A_PEND_IDX,
-                          A_PEND_T, A_RX, A_RY, A_RZ, A_STEPS, A_T, A_VZPREV, AUX_NAMES, N_AUX)
+                          A_OPEN_IDX, A_PEND_T, A_RX, A_RY, A_RZ, A_STEPS, A_T, A_VZPREV, AUX_NAMES, N_AUX)
 from .environment import atmosphere_at, wind_at
 from .events import EVENT_NONE, EVENT_RAIL, detect_event, liftoff_in_step, locate, locate_liftoff
 from .forces import thrust_at
@@ -43,7 +43,7 @@ __all__ = [
     "advance", "derivatives", "rk4_step", "interp1", "interp2", "dcm_bi", "quat_from_dcm_bi", "mass_properties",
     "wind_at", "atmosphere_at", "thrust_at", "flight_tables", "AUX_NAMES", "N_AUX", "N_DIAG",
     "A_T", "A_APOGEE", "A_NEXT_CHUTE", "A_PEND_IDX", "A_PEND_T", "A_AFTER_T", "A_CDA", "A_RX", "A_RY", "A_RZ",
-    "A_LAST_LOG", "A_VZPREV", "A_STEPS", "A_DONE", "A_LIFTOFF", "FAILURE_STALLED",
+    "A_LAST_LOG", "A_VZPREV", "A_STEPS", "A_DONE", "A_LIFTOFF", "A_OPEN_IDX", "FAILURE_STALLED",
     "D_MACH", "D_ALPHA", "D_QBAR", "D_THRUST", "D_FAX", "D_FAY", "D_FAZ", "D_MAX", "D_MAY", "D_MAZ", "D_AX", "D_AY",
     "D_AZ", "D_AIRSPEED", "D_WX", "D_WY", "D_WZ", "D_RHO", "D_A", "D_XCG",
 ]
@@ -62,22 +62,21 @@ def _advance_flight(i, t_target, x, phase, aux, ev, prm, tab, delta, act, log, l
         h = step_end(t, t_target, phase, prm, aux, motor, t_burn) - t
         if h <= 0.0:
             h = 0.0
-        cda = aux[A_CDA]
         if phase == L.PRELAUNCH:
             x_new[:] = x
-            derivatives(t, x, phase, cda, prm, tab, delta, act, x_evt, diag0)
+            derivatives(t, x, phase, aux, prm, tab, delta, act, x_evt, diag0)
         else:
-            rk4_step(t, x, h, phase, cda, prm, tab, delta, act, x_new, diag0)
+            rk4_step(t, x, h, phase, aux, prm, tab, delta, act, x_new, diag0)
         kind, value = detect_event(phase, x, x_new, prm, aux)
         if kind != EVENT_NONE:
-            h = locate(kind, value, t, x, h, phase, cda, prm, aux, tab, delta, act, x_new, diag_tmp)
+            h = locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, x_new, diag_tmp)
         lifted = False
-        if phase == L.RAIL and kind == EVENT_NONE and liftoff_in_step(t, x, h, cda, prm, aux, tab, delta, act,
+        if phase == L.RAIL and kind == EVENT_NONE and liftoff_in_step(t, x, h, prm, aux, tab, delta, act,
                                                                        x_new, diag0, x_evt, diag_tmp):
-            h = locate_liftoff(t, x, h, cda, prm, tab, delta, act, x_new, diag_tmp, x_evt, diag_tmp)
+            h = locate_liftoff(t, x, h, prm, aux, tab, delta, act, x_new, diag_tmp, x_evt, diag_tmp)
             lifted = True
         t_new = t + h
-        sp = update_maxima(ev, phase, diag0, x_new, t_new)
+        sp = update_maxima(ev, phase, diag0, x_new, t_new, aux)
         x[:] = x_new
         t = t_new
         if lifted:
@@ -90,9 +89,9 @@ def _advance_flight(i, t_target, x, phase, aux, ev, prm, tab, delta, act, log, l
             failed = True
         mach = 0.0
         if kind == EVENT_RAIL:
-            derivatives(t, x, phase, aux[A_CDA], prm, tab, delta, act, x_evt, diag_tmp)
+            derivatives(t, x, phase, aux, prm, tab, delta, act, x_evt, diag_tmp)
             mach = diag_tmp[D_MACH]
-        phase, logged = transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev)
+        phase, logged = transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev, tab)
         logged = logged or failed or lifted or kind != EVENT_NONE
         if do_log and (logged or t - aux[A_LAST_LOG] >= log_interval - 1e-12
                        or phase == L.LANDED or phase == L.FAILED):
@@ -101,7 +100,7 @@ def _advance_flight(i, t_target, x, phase, aux, ev, prm, tab, delta, act, log, l
                 dphase = L.DESCENT if aux[A_CDA] > 0.0 else L.COAST
             elif phase == L.COAST and t == ev[L.E_BURNOUT_TIME]:
                 dphase = L.POWERED  # the burnout row shows the thrust just before burnout
-            derivatives(t, x, dphase, aux[A_CDA], prm, tab, delta, act, x_evt, diag_tmp)
+            derivatives(t, x, dphase, aux, prm, tab, delta, act, x_evt, diag_tmp)
             log_n[i] = log_row(log, log_n[i], t, x, phase, prm, diag_tmp, dphase == L.DESCENT)
             aux[A_LAST_LOG] = t
         if phase == L.LANDED or phase == L.FAILED:

@@ -48,6 +48,10 @@ _PARAMS = [
 ]
 for _k in range(MAX_CHUTES):
     _PARAMS += [f"chute{_k}_cda", f"chute{_k}_trigger", f"chute{_k}_value", f"chute{_k}_delay"]
+# canopy inflation and added mass (gncsim.vehicle.parachute.Inflation); zeros: an instant opening
+for _k in range(MAX_CHUTES):
+    _PARAMS += [f"chute{_k}_fill_time", f"chute{_k}_fill_distance", f"chute{_k}_fill_exponent",
+                f"chute{_k}_added_volume"]
 
 PARAM_NAMES = tuple(_PARAMS)
 N_PARAMS = len(PARAM_NAMES)
@@ -124,6 +128,26 @@ P_CHUTE3_DELAY = 60
 #: First column of parachute 0; parachute k starts CHUTE_STRIDE·k columns later.
 P_CHUTE0 = P_CHUTE0_CDA
 CHUTE_STRIDE = 4
+P_CHUTE0_FILL_TIME = 61
+P_CHUTE0_FILL_DISTANCE = 62
+P_CHUTE0_FILL_EXPONENT = 63
+P_CHUTE0_ADDED_VOLUME = 64
+P_CHUTE1_FILL_TIME = 65
+P_CHUTE1_FILL_DISTANCE = 66
+P_CHUTE1_FILL_EXPONENT = 67
+P_CHUTE1_ADDED_VOLUME = 68
+P_CHUTE2_FILL_TIME = 69
+P_CHUTE2_FILL_DISTANCE = 70
+P_CHUTE2_FILL_EXPONENT = 71
+P_CHUTE2_ADDED_VOLUME = 72
+P_CHUTE3_FILL_TIME = 73
+P_CHUTE3_FILL_DISTANCE = 74
+P_CHUTE3_FILL_EXPONENT = 75
+P_CHUTE3_ADDED_VOLUME = 76
+#: First inflation column of parachute 0 (fill time, fill distance, exponent, added-air volume);
+#: parachute k starts INFLATION_STRIDE·k columns later.
+P_INFLATION0 = P_CHUTE0_FILL_TIME
+INFLATION_STRIDE = 4
 
 #: Parachute trigger kinds.
 TRIGGER_APOGEE, TRIGGER_ALTITUDE, TRIGGER_AFTER = 0, 1, 2
@@ -136,7 +160,8 @@ EVENT_NAMES = (
     "landing_time", "landing_x", "landing_y", "landing_speed", "landing_vz",
     "max_speed", "max_speed_time", "max_mach", "max_accel", "max_q",
     "end_time", "failure",
-) + tuple(f"chute{k}_trigger_time" for k in range(MAX_CHUTES)) + tuple(f"chute{k}_open_time" for k in range(MAX_CHUTES))
+) + tuple(f"chute{k}_trigger_time" for k in range(MAX_CHUTES)) + tuple(f"chute{k}_open_time" for k in range(MAX_CHUTES)) + tuple(
+    f"chute{k}_peak_force" for k in range(MAX_CHUTES)) + tuple(f"chute{k}_peak_deceleration" for k in range(MAX_CHUTES))
 N_EVENTS = len(EVENT_NAMES)
 # one constant per event column (checked against EVENT_NAMES by the tests)
 E_RAIL_EXIT_TIME = 0
@@ -173,6 +198,18 @@ E_CHUTE3_OPEN_TIME = 30
 #: Columns of parachute 0's trigger and opening times; parachute k is k columns later.
 E_CHUTE_TRIGGER0 = E_CHUTE0_TRIGGER_TIME
 E_CHUTE_OPEN0 = E_CHUTE0_OPEN_TIME
+E_CHUTE0_PEAK_FORCE = 31
+E_CHUTE1_PEAK_FORCE = 32
+E_CHUTE2_PEAK_FORCE = 33
+E_CHUTE3_PEAK_FORCE = 34
+E_CHUTE0_PEAK_DECELERATION = 35
+E_CHUTE1_PEAK_DECELERATION = 36
+E_CHUTE2_PEAK_DECELERATION = 37
+E_CHUTE3_PEAK_DECELERATION = 38
+#: Peak riser force (N) and the deceleration it gives the rocket (m/s², the force over the
+#: rocket's mass) from the start of parachute k's opening until the next one opens.
+E_CHUTE_PEAK_FORCE0 = E_CHUTE0_PEAK_FORCE
+E_CHUTE_PEAK_DECEL0 = E_CHUTE0_PEAK_DECELERATION
 
 #: Why a flight stopped early (``failure`` event value).
 FAILURE_REASONS = {

@@ -15,7 +15,7 @@ from numba import njit
 
 from . import layout as L
 from .environment import atmosphere_at, wind_at
-from .forces import actuator_force, aero_forces, gravity_body, parachute_force, thrust_at
+from .forces import actuator_force, aero_forces, canopy, gravity_body, parachute_force, thrust_at
 from .frames import body_to_inertial, dcm_bi, inertial_to_body, quaternion_rate
 from .mass import mass_flow, mass_properties
 
@@ -52,20 +52,38 @@ def _solve3(a, b0, b1, b2):
 
 
 @njit(cache=True, inline="always")
-def _descent(x, m, g, rho, a_snd, wx, wy, wz, cda, dx, diag):
-    """3-DOF parachute descent, eq. (16): attitude held at identity so that v_B = v_I."""
+def _descent(t, x, m, g, rho, a_snd, wx, wy, wz, prm, aux, dx, diag):
+    """3-DOF parachute descent, eq. (16), with the canopy's inflation and added mass: v_B = v_I.
+
+    The canopy carries an added (apparent) air mass m_a = ρ V (:func:`~gncsim.dynamics.forces.canopy`).
+    Air taken in from the wind (velocity w) is brought to the canopy's velocity v, so with
+    ṁ_a = ρ dV/dt the momentum balance of rocket and air is::
+
+        (m + m_a) dv/dt = F_D + m g − (v − w) max(ṁ_a, 0)
+
+    (the weight and the buoyancy of the carried air cancel; air let go keeps its momentum, and
+    the change of ρ with height during the opening is left out). The diagnostics' force is the riser
+    force on the rocket, m (dv/dt − g): the parachute drag itself once the canopy is steady.
+    """
+    cda, vol, dvol = canopy(t, prm, aux)
     fx, fy, fz, vr = parachute_force(x[3], x[4], x[5], wx, wy, wz, rho, cda)
+    ma = rho * vol
+    mdot = rho * dvol if dvol > 0.0 else 0.0
+    fx -= (x[3] - wx) * mdot
+    fy -= (x[4] - wy) * mdot
+    fz -= (x[5] - wz) * mdot
+    mt = m + ma
     dx[0], dx[1], dx[2] = x[3], x[4], x[5]
-    dx[3], dx[4], dx[5] = fx / m, fy / m, (fz - m * g) / m
+    dx[3], dx[4], dx[5] = fx / mt, fy / mt, (fz - m * g) / mt
     diag[D_AX], diag[D_AY], diag[D_AZ] = dx[3], dx[4], dx[5]
     diag[D_AIRSPEED] = vr
     diag[D_MACH] = vr / a_snd
     diag[D_QBAR] = 0.5 * rho * vr * vr
-    diag[D_FAX], diag[D_FAY], diag[D_FAZ] = fx, fy, fz
+    diag[D_FAX], diag[D_FAY], diag[D_FAZ] = m * dx[3], m * dx[4], m * (dx[5] + g)
 
 
 @njit(cache=True)
-def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
+def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
     """State derivative, eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5) with the forces of eq. (14) and moments of eq. (15).
 
     Parameters
@@ -80,8 +98,9 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
         parachute model of eq. (16); pre-launch, landed and failed do not move.
         Thrust acts in the rail and powered phases only (the powered phase
         ends at the burnout instant).
-    cda : float
-        Drag area of the open parachute, m² (descent phase).
+    aux : ndarray (N_AUX,)
+        The flight's bookkeeping row (:mod:`gncsim.dynamics.bookkeeping`): the open
+        parachute and its opening (descent phase), read only.
     prm : ndarray (N_PARAMS,)
         The flight's parameter row.
     tab : FlightTables
@@ -112,7 +131,7 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
     diag[D_RHO], diag[D_A] = rho, a_snd
 
     if phase == L.DESCENT:
-        _descent(x, m, g, rho, a_snd, wx, wy, wz, cda, dx, diag)
+        _descent(t, x, m, g, rho, a_snd, wx, wy, wz, prm, aux, dx, diag)
         return
 
     c = np.empty((3, 3))
@@ -189,7 +208,7 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
 
 
 @njit(cache=True)
-def rk4_step(t, x, h, phase, cda, prm, tab, delta, act, out, diag0):
+def rk4_step(t, x, h, phase, aux, prm, tab, delta, act, out, diag0):
     """One classical fourth-order Runge–Kutta step of size ``h`` of eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5); renormalises the quaternion.
 
     ``diag0`` receives the diagnostics at the start of the step.
@@ -201,16 +220,16 @@ def rk4_step(t, x, h, phase, cda, prm, tab, delta, act, out, diag0):
     k4 = np.empty(n)
     tmp = np.empty(n)
     dg = np.empty(N_DIAG)
-    derivatives(t, x, phase, cda, prm, tab, delta, act, k1, diag0)
+    derivatives(t, x, phase, aux, prm, tab, delta, act, k1, diag0)
     for k in range(n):
         tmp[k] = x[k] + 0.5 * h * k1[k]
-    derivatives(t + 0.5 * h, tmp, phase, cda, prm, tab, delta, act, k2, dg)
+    derivatives(t + 0.5 * h, tmp, phase, aux, prm, tab, delta, act, k2, dg)
     for k in range(n):
         tmp[k] = x[k] + 0.5 * h * k2[k]
-    derivatives(t + 0.5 * h, tmp, phase, cda, prm, tab, delta, act, k3, dg)
+    derivatives(t + 0.5 * h, tmp, phase, aux, prm, tab, delta, act, k3, dg)
     for k in range(n):
         tmp[k] = x[k] + h * k3[k]
-    derivatives(t + h, tmp, phase, cda, prm, tab, delta, act, k4, dg)
+    derivatives(t + h, tmp, phase, aux, prm, tab, delta, act, k4, dg)
     for k in range(n):
         out[k] = x[k] + h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
     qn = math.sqrt(out[6] ** 2 + out[7] ** 2 + out[8] ** 2 + out[9] ** 2)

@@ -15,9 +15,11 @@ import numpy as np
 from numba import njit
 
 from . import layout as L
-from .bookkeeping import A_AFTER_T, A_APOGEE, A_CDA, A_NEXT_CHUTE, A_PEND_IDX, A_PEND_T
+from .bookkeeping import (A_AFTER_T, A_APOGEE, A_CDA, A_CDA0, A_FILL_T, A_NEXT_CHUTE, A_OPEN_IDX, A_OPEN_T,
+                          A_PEND_IDX, A_PEND_T, A_VOL0)
+from .environment import wind_at
 from .events import EVENT_ALTITUDE, EVENT_APOGEE, EVENT_LANDING, EVENT_RAIL
-from .forces import next_thrust_breakpoint
+from .forces import canopy, next_thrust_breakpoint
 from .frames import body_to_inertial, dcm_bi
 from .motion import D_ALPHA, D_AIRSPEED
 
@@ -49,9 +51,20 @@ def step_end(t, t_target, phase, prm, aux, motor, t_burn):
 
     The step stops at ``t_target``, ``t_max``, ignition, burnout, every point
     of the thrust curve (RK4 keeps its order on each linear piece), a pending
-    parachute opening and an ``after`` trigger.
+    parachute opening, an ``after`` trigger and the end of a canopy's inflation (during which
+    the step is at most a hundredth of the filling time, less at its start, so that the peak opening load
+    is resolved).
     """
     h = prm[L.P_DT_DESCENT] if phase == L.DESCENT else prm[L.P_DT]
+    t_fill_end = aux[A_OPEN_T] + aux[A_FILL_T]
+    if aux[A_OPEN_IDX] >= 0.0 and aux[A_FILL_T] > 0.0 and t < t_fill_end - 1e-12:
+        # graded from a thousandth of the filling time at its start, where the added air's rate
+        # goes as √τ, to a hundredth once the opening is under way (about 240 steps in all)
+        h_fill = aux[A_FILL_T] * (0.001 + 0.01 * (t - aux[A_OPEN_T]) / aux[A_FILL_T])
+        if h > h_fill:
+            h = h_fill
+        if t + h > t_fill_end:
+            h = t_fill_end - t
     t_next = t + h
     if t_next > t_target:
         t_next = t_target
@@ -123,11 +136,21 @@ def check_failure(x, phase, aux, diag0, ev):
 
 
 @njit(cache=True, inline="always")
-def _open_chute(t, x, phase, prm, aux, ev):
-    """Open the pending parachute: on the first one the attitude and rates are dropped (section III.B)."""
+def _open_chute(t, x, phase, prm, aux, ev, tab):
+    """Open the pending parachute: on the first one the attitude and rates are dropped (section III.B).
+
+    The opening starts here and lasts the parachute's filling time, or its filling distance over
+    the airspeed now (0: an instant step, :func:`~gncsim.dynamics.forces.canopy`); the canopy it
+    replaces is where its drag area and added air start from.
+    """
     k = int(aux[A_PEND_IDX])
     ev[L.E_CHUTE_OPEN0 + k] = t
+    cda_now, vol_now, _ = canopy(t, prm, aux)
+    aux[A_CDA0] = cda_now
+    aux[A_VOL0] = vol_now
     aux[A_CDA] = prm[L.P_CHUTE0 + L.CHUTE_STRIDE * k]
+    aux[A_OPEN_IDX] = k
+    aux[A_OPEN_T] = t
     aux[A_PEND_IDX] = -1.0
     if phase != L.DESCENT:
         # body frame = inertial frame from here on (eq. (16))
@@ -137,18 +160,25 @@ def _open_chute(t, x, phase, prm, aux, ev):
         x[6], x[7], x[8], x[9] = 1.0, 0.0, 0.0, 0.0
         x[10] = x[11] = x[12] = 0.0
         phase = L.DESCENT
+    base = L.P_INFLATION0 + L.INFLATION_STRIDE * k
+    fill = prm[base]
+    if fill <= 0.0 and prm[base + 1] > 0.0:
+        wx, wy, wz = wind_at(x[2], prm, tab.atmosphere, tab.turb_grid, tab.turb_row)
+        vr = math.sqrt((x[3] - wx) ** 2 + (x[4] - wy) ** 2 + (x[5] - wz) ** 2)
+        fill = prm[base + 1] / vr if vr > 1e-6 else 0.0
+    aux[A_FILL_T] = fill
     arm_next_chute(t, x, prm, aux, ev)
     return phase
 
 
 @njit(cache=True, inline="always")
-def transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev):
+def transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev, tab):
     """Phase after a step that ended at ``t`` in state ``x`` with event ``kind``; records the events.
 
     Ignition, rail exit, burnout, apogee (and stop at apogee), parachute
-    triggers and openings, landing and the time limit, in that order. ``sp``
+    triggers and openings, the end of a canopy's inflation, landing and the time limit, in that order. ``sp``
     is the speed at ``t`` and ``mach`` the Mach number there (used at rail
-    exit only). Returns ``(phase, logged)`` where ``logged`` says the instant
+    exit only); ``tab`` the flight's tables (the wind at a parachute opening). Returns ``(phase, logged)`` where ``logged`` says the instant
     must be written to the log.
     """
     logged = False
@@ -185,8 +215,10 @@ def transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev):
         _fire_chute(int(aux[A_NEXT_CHUTE]), t, prm, aux, ev)
         logged = True
     if aux[A_PEND_IDX] >= 0.0 and t >= aux[A_PEND_T] - 1e-12 and phase != L.FAILED and phase != L.LANDED:
-        phase = _open_chute(t, x, phase, prm, aux, ev)
+        phase = _open_chute(t, x, phase, prm, aux, ev, tab)
         logged = True
+    if aux[A_FILL_T] > 0.0 and t >= aux[A_OPEN_T] + aux[A_FILL_T] - 1e-12:
+        aux[A_FILL_T] = 0.0  # the canopy is fully open
     if kind == EVENT_LANDING:
         ev[L.E_LANDING_TIME] = t
         ev[L.E_LANDING_X] = x[0]

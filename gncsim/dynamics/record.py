@@ -8,6 +8,7 @@ import numpy as np
 from numba import njit
 
 from . import layout as L
+from .bookkeeping import A_OPEN_IDX
 from .frames import body_to_inertial, dcm_bi
 from .motion import (D_A, D_AIRSPEED, D_ALPHA, D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_MACH, D_MAX, D_MAY, D_MAZ,
                      D_QBAR, D_RHO, D_THRUST, D_WX, D_WY, D_WZ, D_XCG)
@@ -22,9 +23,10 @@ def speed(x):
 
 
 @njit(cache=True, inline="always")
-def update_maxima(ev, phase, diag0, x_new, t_new):
-    """Raise the running maxima of acceleration, Mach and q (from the step-start diagnostics ``diag0``)
-    and of speed (at the step end, ascent only). Returns the speed at the step end."""
+def update_maxima(ev, phase, diag0, x_new, t_new, aux):
+    """Raise the running maxima of acceleration, Mach and q (from the step-start diagnostics ``diag0``),
+    of speed (at the step end, ascent only) and, under canopy, the open parachute's riser force and
+    the deceleration it gives the rocket. Returns the speed at the step end."""
     if phase != L.PRELAUNCH:
         acc = math.sqrt(diag0[D_AX] ** 2 + diag0[D_AY] ** 2 + diag0[D_AZ] ** 2)
         if not (acc <= ev[L.E_MAX_ACCEL]):
@@ -33,6 +35,12 @@ def update_maxima(ev, phase, diag0, x_new, t_new):
             ev[L.E_MAX_MACH] = diag0[D_MACH]
         if not (diag0[D_QBAR] <= ev[L.E_MAX_Q]):
             ev[L.E_MAX_Q] = diag0[D_QBAR]
+    if phase == L.DESCENT and aux[A_OPEN_IDX] >= 0.0:
+        k = int(aux[A_OPEN_IDX])
+        force = math.sqrt(diag0[D_FAX] ** 2 + diag0[D_FAY] ** 2 + diag0[D_FAZ] ** 2)
+        if not (force <= ev[L.E_CHUTE_PEAK_FORCE0 + k]):
+            ev[L.E_CHUTE_PEAK_FORCE0 + k] = force
+            ev[L.E_CHUTE_PEAK_DECEL0 + k] = force / x_new[13]
     sp = speed(x_new)
     if phase != L.DESCENT and not (sp <= ev[L.E_MAX_SPEED]):
         ev[L.E_MAX_SPEED] = sp

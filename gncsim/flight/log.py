@@ -157,7 +157,9 @@ class BatchResult:
         }
         chutes = self.plant.model.rocket.parachutes
         out["parachutes"] = [
-            {"name": c.name, "trigger_time_s": e(f"chute{k}_trigger_time"), "open_time_s": e(f"chute{k}_open_time")}
+            {"name": c.name, "trigger_time_s": e(f"chute{k}_trigger_time"), "open_time_s": e(f"chute{k}_open_time"),
+             "peak_opening_force_n": e(f"chute{k}_peak_force"),
+             "peak_opening_deceleration_mps2": e(f"chute{k}_peak_deceleration")}
             for k, c in enumerate(chutes)
         ]
         reason = self.failure_reason(i)

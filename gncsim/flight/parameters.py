@@ -321,6 +321,13 @@ def _chute_deployment(model: FlightModel, k: int) -> tuple[float, float, float]:
     return (TRIGGER_KINDS.index(c.trigger), c.trigger_value, c.delay)
 
 
+def _chute_inflation(model: FlightModel, k: int) -> tuple[float, float, float, float]:
+    chutes = model.rocket.parachutes
+    if k >= len(chutes) or chutes[k].inflation is None:
+        return (0.0, 0.0, 1.0, 0.0)
+    return chutes[k].inflation.columns()
+
+
 def _entries() -> list[Parameter]:
     rocket = lambda m: m.rocket  # noqa: E731
     env = lambda m: m.environment  # noqa: E731
@@ -461,6 +468,12 @@ def _entries() -> list[Parameter]:
                       columns=(f"chute{k}_trigger", f"chute{k}_value", f"chute{k}_delay"),
                       pack=(lambda k: lambda m: _chute_deployment(m, k))(k), sources=(),
                       description=f"trigger kind, trigger value and opening delay of parachute {k}"),
+            Parameter(name=f"chute{k}_inflation", kind="fixed",
+                      columns=(f"chute{k}_fill_time", f"chute{k}_fill_distance", f"chute{k}_fill_exponent",
+                               f"chute{k}_added_volume"),
+                      pack=(lambda k: lambda m: _chute_inflation(m, k))(k), sources=(),
+                      description=f"filling time (s), filling distance (m), growth exponent and added-air volume "
+                                  f"(m³) of parachute {k}; zeros: an instant opening"),
         ]
     return e
 

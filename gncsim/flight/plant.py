@@ -361,6 +361,7 @@ class Plant:
         aux[:, K.A_RX:K.A_RZ + 1] = states[:, 0:3]
         aux[:, K.A_LAST_LOG] = -np.inf
         aux[:, K.A_LIFTOFF] = np.nan
+        aux[:, K.A_OPEN_IDX] = -1.0
         events = np.full((n, L.N_EVENTS), np.nan)
         events[:, L.E_FAILURE] = 0.0
         return states, phases, aux, events

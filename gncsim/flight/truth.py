@@ -22,7 +22,6 @@ import numpy as np
 from numba import njit
 
 from ..dynamics import layout as L
-from ..dynamics.bookkeeping import A_CDA
 from ..dynamics.environment import atmosphere_at, wind_at
 from ..dynamics.frames import body_to_inertial, dcm_bi, inertial_to_body
 from ..dynamics.mass import cg_rate, mass_properties
@@ -135,7 +134,7 @@ def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, ou
         prm = params[i]
         tab = flight_tables(tables, i)
         act = actuator_fm[i]
-        derivatives(t, x, phase, aux[i, A_CDA], prm, tab, deltas[i], act, dx, diag)
+        derivatives(t, x, phase, aux[i], prm, tab, deltas[i], act, dx, diag)
         dcm_bi(x[6:10], c)
         r = out[i]
         r[_POS], r[_POS + 1], r[_POS + 2] = x[0], x[1], x[2]

@@ -128,3 +128,11 @@ def test_json_schema_lists_every_section():
         assert key in schema["properties"]
     assert schema["additionalProperties"] is False
     json.dumps(schema)
+
+
+@pytest.mark.parametrize("inflation", ["{}", "{time: 0.5, distance: 20}", "{exponent: 2}", "{added_mass_coefficient: 1}"])
+def test_an_inflation_needs_exactly_one_of_a_filling_time_and_distance(write_rocket, rocket_text, inflation):
+    text = rocket_text.replace("    cd_area: 10.0\n", f"    cd_area: 10.0\n    inflation: {inflation}\n")
+    e = _error(write_rocket(text))
+    assert e.field == "parachutes[1].inflation" and "filling time or the filling distance" in e.message
+    assert e.line == text.splitlines().index(f"    inflation: {inflation}") + 1

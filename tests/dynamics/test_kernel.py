@@ -112,7 +112,7 @@ def test_torque_free_spin_conserves_angular_momentum_and_energy(calisto_model):
     tab = plant.flight_tables(0)
     norms, wy = [], []
     for _ in range(5000):
-        K.rk4_step(t, x, dt, L.COAST, 0.0, prm, tab, delta, act, out, diag)
+        K.rk4_step(t, x, dt, L.COAST, np.zeros(K.N_AUX), prm, tab, delta, act, out, diag)
         x[:] = out
         t += dt
         norms.append(np.linalg.norm(x[6:10]))

@@ -9,7 +9,8 @@ from gncsim.dynamics import layout as L
 
 #: Aliases of a column under a second name (the first column of a repeated block).
 ALIASES = {"P_CHUTE0": "P_CHUTE0_CDA", "E_CHUTE_TRIGGER0": "E_CHUTE0_TRIGGER_TIME",
-           "E_CHUTE_OPEN0": "E_CHUTE0_OPEN_TIME"}
+           "E_CHUTE_OPEN0": "E_CHUTE0_OPEN_TIME", "P_INFLATION0": "P_CHUTE0_FILL_TIME",
+           "E_CHUTE_PEAK_FORCE0": "E_CHUTE0_PEAK_FORCE", "E_CHUTE_PEAK_DECEL0": "E_CHUTE0_PEAK_DECELERATION"}
 BLOCKS = [("P_", L.PARAM_NAMES, L.N_PARAMS), ("E_", L.EVENT_NAMES, L.N_EVENTS), ("L_", L.LOG_COLUMNS, L.N_LOG)]
 
 

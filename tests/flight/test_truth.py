@@ -161,7 +161,7 @@ def test_batch_truth_equals_the_derivatives_of_each_flight(calisto_model):
     tr = run.truth(6.0)
     dx, diag = np.empty(14), np.empty(K.N_DIAG)
     for i in range(plant.n):
-        K.derivatives(6.0, run.states[i], int(run.phases[i]), run.aux[i, K.A_CDA], plant.params[i],
+        K.derivatives(6.0, run.states[i], int(run.phases[i]), run.aux[i], plant.params[i],
                       plant.flight_tables(i), run.deltas[i], run.fm[i], dx, diag)
         np.testing.assert_array_equal(tr.accel_inertial[i], diag[[K.D_AX, K.D_AY, K.D_AZ]])
         np.testing.assert_array_equal(tr.omega_dot_body[i], dx[10:13])
