@@ -20,6 +20,7 @@ from .aero.tables import AeroTables
 from .config.loader import LoadedRocket, inertia_tensor, load_rocket_file
 from .config.schema import AfterTrigger, AltitudeTrigger, RocketFile
 from .environment.atmosphere import AtmosphereProfile, isa_profile
+from .environment.gravity import GravityModel, earth_rate_enu, wgs84_gravity
 from .environment.wind import WindModel
 from .errors import GncsimInputError
 from .registry import Registry, RegistryError
@@ -31,7 +32,7 @@ from .vehicle.motor import ThrustCurve, load_thrust_curve
 from .vehicle.parachute import Inflation, Parachute
 
 __all__ = ["AERO_SOURCES", "ATMOSPHERE_MODELS", "build_geometry", "build_aero", "datcom_grid", "build_motor",
-           "build_mass", "build_parachutes", "datcom_tables", "locate_error", "build_environment", "build_model",
+           "build_mass", "build_parachutes", "build_gravity", "datcom_tables", "locate_error", "build_environment", "build_model",
            "build_plant", "load_model", "estimator_source", "datcom_source", "isa_model", "era5_model",
            "sounding_model"]
 
@@ -271,8 +272,21 @@ def build_environment(loaded: LoadedRocket, geometry: RocketGeometry, nozzle_sta
             raise loaded.error(
                 f"the rail is shorter ({rail.length:g} m) than the distance from the nozzle to the upper button "
                 f"({abs(nozzle_station - rail.button_station):g} m)", "environment", "rail", "length")
+    gravity = build_gravity(loaded.config)
     return Environment(atmosphere, wind, site, Rail(travel, math.radians(rail.elevation_deg),
-                                                     math.radians(rail.azimuth_deg), rail.length), env.gravity)
+                                                     math.radians(rail.azimuth_deg), rail.length),
+                       gravity.g0, gravity.k1, gravity.k2, earth_rate_enu(env.site.latitude) if env.earth_rotation
+                       else (0.0, 0.0, 0.0))
+
+
+def build_gravity(cfg: RocketFile) -> GravityModel:
+    """The gravity model of ``environment.gravity``: a number or ``{model: constant, value}``, or ``{model: wgs84}``."""
+    g = cfg.environment.gravity
+    if isinstance(g, float):
+        return GravityModel(g)
+    if g.model == "wgs84":
+        return wgs84_gravity(cfg.environment.site.latitude)
+    return GravityModel(9.81 if g.value is None else g.value)
 
 
 def build_model(loaded: LoadedRocket) -> FlightModel:

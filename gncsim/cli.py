@@ -163,6 +163,7 @@ def validate(rocket: Path = typer.Argument(..., help="Rocket file, or Monte Carl
     warnings = [loaded.error(f"static margin at Mach 0.3 is {margin:.2f} cal with the {which} mass: the CG is aft of "
                              f"the CP and the rocket is unstable", "mass", which, "cg")
                 for which, margin in margins.items() if margin < 0]
+    warnings += _flat_earth_warnings(loaded, model)
     typer.echo(f"{rocket}: OK{' (with warnings)' if warnings else ''} — {r.name}: length {r.geometry.length:.3f} m, "
                f"diameter {r.geometry.diameter:.4f} m, "
                f"{sum(f.count for f in r.geometry.fin_sets)} fins, motor {r.motor.name} "
@@ -170,6 +171,20 @@ def validate(rocket: Path = typer.Argument(..., help="Rocket file, or Monte Carl
                f"{margins['wet']:.2f} cal, {len(r.parachutes)} parachute(s)")
     for w in warnings:
         typer.echo(f"warning: {w.format()}", err=True)
+
+
+def _flat_earth_warnings(loaded, model) -> list:
+    """A warning when the drag-free apogee bound passes the flat-Earth limit and the Earth model is flat."""
+    from .environment.gravity import FLAT_EARTH_LIMIT_M, drag_free_apogee
+
+    r, env = model.rocket, loaded.config.environment
+    bound = drag_free_apogee(r.motor.total_impulse, r.mass.wet_mass, r.mass.dry_mass, model.environment.gravity)
+    wgs84 = not isinstance(env.gravity, float) and env.gravity.model == "wgs84"
+    if bound <= FLAT_EARTH_LIMIT_M or (env.earth_rotation and wgs84):
+        return []
+    return [loaded.error(f"the apogee may reach {bound / 1000:.0f} km (drag-free bound) where a flat, non-rotating "
+                         f"Earth is questionable above {FLAT_EARTH_LIMIT_M / 1000:.0f} km: set earth_rotation: true "
+                         f"and gravity: {{model: wgs84}}", "environment")]
 
 
 def _aero_table_text(tables, title: str) -> str:

@@ -128,3 +128,23 @@ def test_an_unreadable_file_exits_2_with_one_line(tmp_path, content):
     if content is not None:
         p.write_bytes(content)
     assert _one_error_line(_validate(p)).startswith(f"error: {p}")
+
+
+@pytest.mark.parametrize("impulse, earth, warned", [
+    (None, "", False),                                   # Calisto: about 6 km at most
+    (16000, "", True),                                   # Δv ≈ 900 m/s: up to 42 km
+    (16000, "  earth_rotation: true\n  gravity: {model: wgs84}\n", False),
+    (16000, "  earth_rotation: true\n", True),           # still constant gravity
+])
+def test_validate_warns_when_the_apogee_may_leave_the_flat_earth_range(tmp_path, rocket_text, impulse, earth, warned):
+    text = rocket_text
+    if impulse is not None:
+        text = text.replace("  propellant_mass: 2.955912\n", f"  propellant_mass: 2.955912\n  total_impulse: {impulse}\n")
+    text = text.replace("  gravity: 9.79133\n", earth or "  gravity: 9.79133\n")
+    p = tmp_path / "rocket.yaml"
+    p.write_text(text)
+    res = _validate(p)
+    assert res.exit_code == 0, res.output
+    assert ("flat, non-rotating Earth" in res.stderr) == warned, res.stderr
+    if warned:
+        assert re.search(r"rocket\.yaml:\d+: environment: the apogee may reach 4\d km", res.stderr), res.stderr

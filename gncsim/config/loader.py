@@ -408,6 +408,10 @@ def check_consistency(loaded: LoadedRocket, check_files: bool = True) -> None:
         total_chute_mass += p.mass
     if total_chute_mass >= dry.mass:
         raise err("parachute masses add up to more than the dry mass", "parachutes")
+    grav = c.environment.gravity
+    if not isinstance(grav, float) and grav.model == "wgs84" and grav.value is not None:
+        raise err("value is for the constant model; wgs84 computes gravity from the site latitude and the height",
+                  "environment", "gravity", "value")
     rail = c.environment.rail
     if rail.button_station is not None and rail.button_station > length:
         raise err("rail button is behind the aft end of the body", "environment", "rail", "button_station")

@@ -22,7 +22,7 @@ from .dispersions import DispersionsConfig
 
 __all__ = [
     "RocketFile", "BodyConfig", "NoseConfig", "TailConfig", "FinSetConfig", "MassState", "MassConfig",
-    "MotorConfig", "ParachuteConfig", "InflationConfig", "AltitudeTrigger", "AfterTrigger", "SiteConfig", "RailConfig",
+    "MotorConfig", "ParachuteConfig", "InflationConfig", "GravityConfig", "AltitudeTrigger", "AfterTrigger", "SiteConfig", "RailConfig",
     "WindConfig", "TurbulenceConfig", "AtmosphereConfig", "EnvironmentConfig", "DragCurveConfig",
     "AeroConfig", "DatcomGridConfig", "SimulationConfig", "UNION_TAGS", "MAX_FLIGHT_STEPS",
 ]
@@ -190,7 +190,7 @@ class AfterTrigger(_Strict):
     after: Annotated[float, Field(ge=0, le=3600)] = Field(description="Seconds after the previous parachute opened (or after apogee).")
 
 
-UNION_TAGS = ("apogee-trigger", "altitude-trigger", "after-trigger")
+UNION_TAGS = ("apogee-trigger", "altitude-trigger", "after-trigger", "gravity-value", "gravity-model")
 """Names of the members of the trigger union (not field names; left out of error paths)."""
 
 
@@ -308,6 +308,21 @@ class AtmosphereConfig(_Strict):
         "bilinear", description="ERA5: interpolate the four grid points around the site, or take the nearest.")
 
 
+def _gravity_kind(v) -> str | None:
+    """Which form ``environment.gravity`` takes: a mapping (the model) or anything else (a number, checked as one)."""
+    return "gravity-model" if isinstance(v, (dict, GravityConfig)) else "gravity-value"
+
+
+class GravityConfig(_Strict):
+    """Gravity: a constant, or WGS 84 normal gravity (Somigliana) at the site's latitude with the free-air terms."""
+
+    model: Literal["constant", "wgs84"] = Field(
+        "constant", description="'constant': g = value everywhere; 'wgs84': Somigliana's normal gravity at the site "
+                                "latitude, falling with height above sea level (free-air, second order).")
+    value: Annotated[float, Field(gt=0, le=30)] | None = Field(
+        None, description="Gravitational acceleration of the constant model, m/s² (default 9.81).")
+
+
 class EnvironmentConfig(_Strict):
     """Launch site, rail, atmosphere and wind."""
 
@@ -315,7 +330,15 @@ class EnvironmentConfig(_Strict):
     rail: RailConfig
     atmosphere: AtmosphereConfig = AtmosphereConfig()
     wind: WindConfig = WindConfig()
-    gravity: Annotated[float, Field(gt=0, le=30)] = Field(9.81, description="Gravitational acceleration, m/s² (constant, section IV.A).")
+    gravity: Annotated[Union[Annotated[Annotated[float, Field(gt=0, le=30)], Tag("gravity-value")],
+                             Annotated[GravityConfig, Tag("gravity-model")]],
+                       Discriminator(_gravity_kind, custom_error_type="gravity",
+                                     custom_error_message="gravity must be a number (m/s²) or {model: constant | wgs84}")] = Field(
+        9.81, description="Gravitational acceleration, m/s² (constant, section IV.A), or {model: wgs84} for gravity "
+                          "against latitude and height.")
+    earth_rotation: bool = Field(
+        False, description="Add the Coriolis and centrifugal accelerations of the Earth's rotation at the site's "
+                           "latitude to the flat-Earth ENU equations (worth it above about 30 km).")
 
 
 # ======================================================================== aerodynamics

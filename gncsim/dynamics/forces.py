@@ -18,8 +18,8 @@ from .bookkeeping import A_CDA, A_CDA0, A_FILL_T, A_OPEN_IDX, A_OPEN_T, A_VOL0
 from .interpolation import interp1, interp2
 
 __all__ = [
-    "thrust_at", "next_thrust_breakpoint", "gravity_body", "body_aero", "fin_aero", "aero_forces",
-    "actuator_force", "parachute_force", "canopy",
+    "thrust_at", "next_thrust_breakpoint", "gravity_at", "gravity_body", "body_aero", "fin_aero", "aero_forces",
+    "actuator_force", "parachute_force", "canopy", "earth_rotation_accel",
 ]
 
 _INF = 1.0e300
@@ -54,6 +54,15 @@ def next_thrust_breakpoint(t, prm, motor):
 
 
 # ----------------------------------------------------------------- gravity C_BI F_I^g
+@njit(cache=True, inline="always")
+def gravity_at(prm, z):
+    """Gravity at height ``z`` above sea level, g₀ (1 − k₁ z + k₂ z²), m/s² (:mod:`gncsim.environment.gravity`).
+
+    With k₁ = k₂ = 0 (a constant gravity) this is g₀ exactly.
+    """
+    return prm[L.P_GRAVITY] * (1.0 - prm[L.P_GRAVITY_K1] * z + prm[L.P_GRAVITY_K2] * z * z)
+
+
 @njit(cache=True)
 def gravity_body(c, m, g):
     """Weight in the body frame, C_BI·(0, 0, −m g), the first term of eq. (14)."""
@@ -179,6 +188,25 @@ def aero_forces(prm, aero, fins, delta, u, v, w, vair, vperp, alpha, mach, qbar,
                                             mach, rho, a_snd, fay, faz, max_, may, maz)
     kcm = prm[L.P_K_CM]
     return fax, fay, faz, max_ * kcm, may * kcm, maz * kcm
+
+
+# ----------------------------------------------------------------- Earth rotation
+@njit(cache=True, inline="always")
+def earth_rotation_accel(prm, x, y, z, vx, vy, vz):
+    """Coriolis and centrifugal accelerations in the launch-site ENU frame, −2 Ω×v − Ω×(Ω×r), m/s².
+
+    Ω is the Earth's rate in ENU (zeros without ``earth_rotation``); v the velocity relative to the
+    Earth; r the position from the launch point (the centrifugal acceleration there is part of g).
+    """
+    ox, oy, oz = prm[L.P_EARTH_RATE_E], prm[L.P_EARTH_RATE_N], prm[L.P_EARTH_RATE_U]
+    rz = z - prm[L.P_Z_GROUND]
+    cx = oy * rz - oz * y
+    cy = oz * x - ox * rz
+    cz = ox * y - oy * x
+    ax = -2.0 * (oy * vz - oz * vy) - (oy * cz - oz * cy)
+    ay = -2.0 * (oz * vx - ox * vz) - (oz * cx - ox * cz)
+    az = -2.0 * (ox * vy - oy * vx) - (ox * cy - oy * cx)
+    return ax, ay, az
 
 
 # ----------------------------------------------------------------- actuator F_B^d, M_B^d

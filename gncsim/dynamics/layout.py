@@ -52,6 +52,9 @@ for _k in range(MAX_CHUTES):
 for _k in range(MAX_CHUTES):
     _PARAMS += [f"chute{_k}_fill_time", f"chute{_k}_fill_distance", f"chute{_k}_fill_exponent",
                 f"chute{_k}_added_volume"]
+# gravity against height, g(z) = gravity · (1 − gravity_k1 z + gravity_k2 z²) (gncsim.environment.gravity),
+# and the Earth's rotation rate in the launch-site ENU frame (zeros: a non-rotating Earth)
+_PARAMS += ["gravity_k1", "gravity_k2", "earth_rate_e", "earth_rate_n", "earth_rate_u"]
 
 PARAM_NAMES = tuple(_PARAMS)
 N_PARAMS = len(PARAM_NAMES)
@@ -144,6 +147,11 @@ P_CHUTE3_FILL_TIME = 73
 P_CHUTE3_FILL_DISTANCE = 74
 P_CHUTE3_FILL_EXPONENT = 75
 P_CHUTE3_ADDED_VOLUME = 76
+P_GRAVITY_K1 = 77
+P_GRAVITY_K2 = 78
+P_EARTH_RATE_E = 79
+P_EARTH_RATE_N = 80
+P_EARTH_RATE_U = 81
 #: First inflation column of parachute 0 (fill time, fill distance, exponent, added-air volume);
 #: parachute k starts INFLATION_STRIDE·k columns later.
 P_INFLATION0 = P_CHUTE0_FILL_TIME

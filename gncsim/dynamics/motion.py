@@ -15,7 +15,7 @@ from numba import njit
 
 from . import layout as L
 from .environment import atmosphere_at, wind_at
-from .forces import actuator_force, aero_forces, canopy, gravity_body, parachute_force, thrust_at
+from .forces import actuator_force, aero_forces, canopy, earth_rotation_accel, gravity_at, gravity_body, parachute_force, thrust_at
 from .frames import body_to_inertial, dcm_bi, inertial_to_body, quaternion_rate
 from .mass import mass_flow, mass_properties
 
@@ -73,8 +73,9 @@ def _descent(t, x, m, g, rho, a_snd, wx, wy, wz, prm, aux, dx, diag):
     fy -= (x[4] - wy) * mdot
     fz -= (x[5] - wz) * mdot
     mt = m + ma
+    ex, ey, ez = earth_rotation_accel(prm, x[0], x[1], x[2], x[3], x[4], x[5])
     dx[0], dx[1], dx[2] = x[3], x[4], x[5]
-    dx[3], dx[4], dx[5] = fx / mt, fy / mt, (fz - m * g) / mt
+    dx[3], dx[4], dx[5] = fx / mt + ex, fy / mt + ey, (fz - m * g) / mt + ez
     diag[D_AX], diag[D_AY], diag[D_AZ] = dx[3], dx[4], dx[5]
     diag[D_AIRSPEED] = vr
     diag[D_MACH] = vr / a_snd
@@ -122,7 +123,7 @@ def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
         diag[k] = 0.0
     if phase == L.PRELAUNCH or phase == L.LANDED or phase == L.FAILED:
         return
-    g = prm[L.P_GRAVITY]
+    g = gravity_at(prm, x[2])
     m = x[13]
     # ---------------------------------------------------------- environment at the CG
     _, _, rho, a_snd = atmosphere_at(tab.atmosphere, x[2])
@@ -172,9 +173,13 @@ def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
 
     dx[13] = mass_flow(thrust, prm)  # eq. (1)
 
+    # Coriolis and centrifugal terms of the rotating Earth (zeros without earth_rotation), body frame
+    vix, viy, viz = body_to_inertial(c, x[3], x[4], x[5])
+    eix, eiy, eiz = earth_rotation_accel(prm, x[0], x[1], x[2], vix, viy, viz)
+    ebx, eby, ebz = inertial_to_body(c, eix, eiy, eiz)
     if phase == L.RAIL:
         # attitude held to the rail, body-x force only
-        ax = fx / m
+        ax = fx / m + ebx
         diag[D_RAIL_ACCEL] = ax
         if x[3] <= 0.0 and ax < 0.0:
             ax = 0.0
@@ -186,9 +191,9 @@ def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
         vx, vy, vz = x[3], x[4], x[5]
         wbx, wby, wbz = x[10], x[11], x[12]
         # eq. (3)
-        dx[3] = fx / m - (wby * vz - wbz * vy)
-        dx[4] = fy / m - (wbz * vx - wbx * vz)
-        dx[5] = fz / m - (wbx * vy - wby * vx)
+        dx[3] = fx / m - (wby * vz - wbz * vy) + ebx
+        dx[4] = fy / m - (wbz * vx - wbx * vz) + eby
+        dx[5] = fz / m - (wbx * vy - wby * vx) + ebz
         # eq. (5)
         iw0 = inertia[0, 0] * wbx + inertia[0, 1] * wby + inertia[0, 2] * wbz
         iw1 = inertia[1, 0] * wbx + inertia[1, 1] * wby + inertia[1, 2] * wbz
@@ -196,14 +201,16 @@ def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
         dx[10], dx[11], dx[12] = _solve3(inertia, mx - (wby * iw2 - wbz * iw1), my - (wbz * iw0 - wbx * iw2),
                                          mz - (wbx * iw1 - wby * iw0))
         # eq. (4) with Ω(ω) of eq. (7)
-        dx[6], dx[7], dx[8], dx[9] = quaternion_rate(x[6], x[7], x[8], x[9], wbx, wby, wbz)
+        # the attitude is to the ENU frame, which turns with the Earth at Ω: the rate relative to it is ω − C_BI Ω
+        obx, oby, obz = inertial_to_body(c, prm[L.P_EARTH_RATE_E], prm[L.P_EARTH_RATE_N], prm[L.P_EARTH_RATE_U])
+        dx[6], dx[7], dx[8], dx[9] = quaternion_rate(x[6], x[7], x[8], x[9], wbx - obx, wby - oby, wbz - obz)
     # eq. (2): position rate is the body velocity rotated to the inertial frame (C_BI transposed)
     dx[0], dx[1], dx[2] = body_to_inertial(c, vx, vy, vz)
     # inertial acceleration a_I = C_BI^T F_B / m
     if phase == L.RAIL:
         bx, by, bz = dx[3], 0.0, 0.0
     else:
-        bx, by, bz = fx / m, fy / m, fz / m
+        bx, by, bz = fx / m + ebx, fy / m + eby, fz / m + ebz
     diag[D_AX], diag[D_AY], diag[D_AZ] = body_to_inertial(c, bx, by, bz)
 
 

@@ -110,6 +110,13 @@ class Environment:
     site: Site
     rail: Rail
     gravity: float = 9.81
+    #: Free-air coefficients of g(z) = gravity (1 − gravity_k1 z + gravity_k2 z²), z above sea level
+    #: (:mod:`gncsim.environment.gravity`; zeros: constant gravity).
+    gravity_k1: float = 0.0
+    gravity_k2: float = 0.0
+    #: Earth's rotation rate in the launch-site ENU frame, rad/s: ω (0, cos φ, sin φ) with
+    #: ``environment.earth_rotation``, else zeros (a non-rotating flat Earth).
+    earth_rate: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)

@@ -418,6 +418,13 @@ def _entries() -> list[Parameter]:
         Parameter(name="site_elevation", kind="fixed", columns=("z_ground",), pack=lambda m: (env(m).site.elevation,),
                   path=("environment", "site", "elevation"), sources=(), unit="m",
                   description="height of the launch point above sea level (the atmosphere table starts there)"),
+        Parameter(name="gravity_height", kind="fixed", columns=("gravity_k1", "gravity_k2"),
+                  pack=lambda m: (env(m).gravity_k1, env(m).gravity_k2), sources=(),
+                  description="free-air coefficients k1 (1/m), k2 (1/m²) of g(z) = g0 (1 − k1 z + k2 z²); "
+                              "zeros: constant gravity"),
+        Parameter(name="earth_rate", kind="fixed", columns=("earth_rate_e", "earth_rate_n", "earth_rate_u"),
+                  pack=lambda m: env(m).earth_rate, sources=(),
+                  description="Earth's rotation rate in the launch-site ENU frame, rad/s; zeros: no rotation"),
         Parameter(name="gravity", columns=("gravity",), read=lambda m: env(m).gravity,
                   path=("environment", "gravity"), unit="m/s^2", interval=POSITIVE,
                   description="gravitational acceleration (constant, section IV.A)"),

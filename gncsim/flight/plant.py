@@ -352,6 +352,8 @@ class Plant:
             states[i, 0:3] = (0.0, 0.0, prm[ix("z_ground")])
             states[i, 6:10] = K.quat_from_dcm_bi(c)
             states[i, 13] = prm[ix("m_wet")]
+            # at rest on the rotating Earth: the inertial body rate is the Earth's (zero without earth_rotation)
+            states[i, 10:13] = c @ prm[[ix("earth_rate_e"), ix("earth_rate_n"), ix("earth_rate_u")]]
         phases = np.full(n, L.PRELAUNCH, dtype=np.int64)
         aux = np.zeros((n, K.N_AUX))
         aux[:, K.A_NEXT_CHUTE] = 0.0

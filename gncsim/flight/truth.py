@@ -23,6 +23,7 @@ from numba import njit
 
 from ..dynamics import layout as L
 from ..dynamics.environment import atmosphere_at, wind_at
+from ..dynamics.forces import gravity_at
 from ..dynamics.frames import body_to_inertial, dcm_bi, inertial_to_body
 from ..dynamics.mass import cg_rate, mass_properties
 from ..dynamics.motion import D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_THRUST, N_DIAG, derivatives
@@ -146,7 +147,7 @@ def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, ou
         for k in range(4):
             r[_QUAT + k] = x[6 + k]
         r[_ACC_I], r[_ACC_I + 1], r[_ACC_I + 2] = diag[D_AX], diag[D_AY], diag[D_AZ]
-        g = prm[L.P_GRAVITY]
+        g = gravity_at(prm, x[2])
         r[_SF_B], r[_SF_B + 1], r[_SF_B + 2] = specific_force_body(phase, x, c, g, dx, diag, act)
         m = x[13]
         r[_MASS] = m

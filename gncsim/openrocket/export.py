@@ -250,7 +250,9 @@ def export_document(loaded, model) -> tuple[ET.Element, list[str]]:
              "Gravitational acceleration"]
     branch = _sub(fd, "databranch", name="Sustainer", types=",".join(types))
     t, f = list(curve.time), list(curve.thrust)
-    g = env.gravity
+    from ..build import build_gravity  # the build layer sits above the exporter's imports
+
+    g = build_gravity(c).at(env.site.elevation)
     wet_row = [ms.wet_mass, ms.wet_cg, (wet_i[1, 1] + wet_i[2, 2]) / 2, wet_i[0, 0], g]
     dry_row = [ms.dry_mass, ms.dry_cg, (dry_i[1, 1] + dry_i[2, 2]) / 2, dry_i[0, 0], g]
     for k, (ti, fi) in enumerate(zip(t, f)):

@@ -136,3 +136,20 @@ def test_an_inflation_needs_exactly_one_of_a_filling_time_and_distance(write_roc
     e = _error(write_rocket(text))
     assert e.field == "parachutes[1].inflation" and "filling time or the filling distance" in e.message
     assert e.line == text.splitlines().index(f"    inflation: {inflation}") + 1
+
+
+@pytest.mark.parametrize("gravity, field, words", [
+    ("{model: wgs84, value: 9.8}", "environment.gravity.value", "constant model"),
+    ("{model: j2}", "environment.gravity.model", "constant"),
+    ("{value: 9.8, extra: 1}", "environment.gravity.extra", ""),
+    ("\"9.81\"", "environment.gravity", ""),
+])
+def test_a_bad_gravity_names_its_field(write_rocket, rocket_text, gravity, field, words):
+    e = _error(write_rocket(rocket_text.replace("  gravity: 9.79133\n", f"  gravity: {gravity}\n")))
+    assert e.field == field and words in e.message
+
+
+@pytest.mark.parametrize("gravity, g0", [("9.8", 9.8), ("{model: constant}", 9.81), ("{value: 9.7}", 9.7)])
+def test_constant_gravity_in_every_form(write_rocket, rocket_text, gravity, g0):
+    env = load_model(write_rocket(rocket_text.replace("  gravity: 9.79133\n", f"  gravity: {gravity}\n"))).environment
+    assert (env.gravity, env.gravity_k1, env.gravity_k2, env.earth_rate) == (g0, 0.0, 0.0, (0.0, 0.0, 0.0))
