@@ -23,7 +23,7 @@ from .sensors import NavigationConfig, SensorsConfig
 
 __all__ = [
     "RocketFile", "BodyConfig", "NoseConfig", "TailConfig", "FinSetConfig", "MassState", "MassConfig",
-    "MotorConfig", "ParachuteConfig", "AltitudeTrigger", "AfterTrigger", "SiteConfig", "RailConfig",
+    "MotorConfig", "ParachuteConfig", "InflationConfig", "GravityConfig", "AltitudeTrigger", "AfterTrigger", "SiteConfig", "RailConfig",
     "WindConfig", "TurbulenceConfig", "AtmosphereConfig", "EnvironmentConfig", "DragCurveConfig",
     "AeroConfig", "DatcomGridConfig", "SimulationConfig", "UNION_TAGS", "MAX_FLIGHT_STEPS",
 ]
@@ -191,7 +191,7 @@ class AfterTrigger(_Strict):
     after: Annotated[float, Field(ge=0, le=3600)] = Field(description="Seconds after the previous parachute opened (or after apogee).")
 
 
-UNION_TAGS = ("apogee-trigger", "altitude-trigger", "after-trigger")
+UNION_TAGS = ("apogee-trigger", "altitude-trigger", "after-trigger", "gravity-value", "gravity-model")
 """Names of the members of the trigger union (not field names; left out of error paths)."""
 
 
@@ -209,6 +209,22 @@ def _trigger_kind(v) -> str | None:
     return None
 
 
+class InflationConfig(_Strict):
+    """Canopy inflation: the drag area grows over a filling time (or distance) and the canopy takes in air."""
+
+    time: Annotated[float, Field(gt=0, le=60)] | None = Field(
+        None, description="Filling time t_f from the start of the opening to the full drag area, s.")
+    distance: Annotated[float, Field(gt=0, le=1000)] | None = Field(
+        None, description="Filling distance, m: t_f is this over the airspeed at the opening (Knacke's canopy fill "
+                          "constant times the nominal diameter, about 8 D0 for a solid flat circular canopy).")
+    exponent: Annotated[float, Field(ge=1, le=12)] = Field(
+        1.0, description="Growth law of the drag area, C_D S(t) = C_D S (t / t_f)^exponent (1: linear).")
+    added_mass_coefficient: Annotated[float, Field(ge=0, le=5)] = Field(
+        1.0, description="k_a of the added air mass m_a = k_a ρ (4/3) π R³ of the open canopy (0: none).")
+    radius: Annotated[float, Field(gt=0, le=50)] | None = Field(
+        None, description="Inflated canopy radius R, m. Default √(C_D S / (1.4 π)), a hemispherical canopy's C_D of 1.4.")
+
+
 class ParachuteConfig(_Strict):
     """One parachute of the ordered deployment sequence."""
 
@@ -223,7 +239,10 @@ class ParachuteConfig(_Strict):
                        Discriminator(_trigger_kind, custom_error_type="trigger",
                                      custom_error_message="trigger must be 'apogee', {altitude: m} or {after: s}")] = Field(
         description="'apogee', {altitude: m AGL on descent} or {after: s after the previous event}.")
-    delay: Annotated[float, Field(ge=0, le=60)] = Field(0.0, description="Time from trigger to a fully open canopy, s.")
+    delay: Annotated[float, Field(ge=0, le=60)] = Field(0.0, description="Time from trigger to a fully open canopy, s "
+                                                                         "(with inflation: to the start of the opening).")
+    inflation: InflationConfig | None = Field(
+        None, description="Canopy inflation and added mass; absent: the drag area steps to its full value at the opening.")
 
 
 # ======================================================================== environment
@@ -290,6 +309,21 @@ class AtmosphereConfig(_Strict):
         "bilinear", description="ERA5: interpolate the four grid points around the site, or take the nearest.")
 
 
+def _gravity_kind(v) -> str | None:
+    """Which form ``environment.gravity`` takes: a mapping (the model) or anything else (a number, checked as one)."""
+    return "gravity-model" if isinstance(v, (dict, GravityConfig)) else "gravity-value"
+
+
+class GravityConfig(_Strict):
+    """Gravity: a constant, or WGS 84 normal gravity (Somigliana) at the site's latitude with the free-air terms."""
+
+    model: Literal["constant", "wgs84"] = Field(
+        "constant", description="'constant': g = value everywhere; 'wgs84': Somigliana's normal gravity at the site "
+                                "latitude, falling with height above sea level (free-air, second order).")
+    value: Annotated[float, Field(gt=0, le=30)] | None = Field(
+        None, description="Gravitational acceleration of the constant model, m/s² (default 9.81).")
+
+
 class EnvironmentConfig(_Strict):
     """Launch site, rail, atmosphere and wind."""
 
@@ -297,7 +331,15 @@ class EnvironmentConfig(_Strict):
     rail: RailConfig
     atmosphere: AtmosphereConfig = AtmosphereConfig()
     wind: WindConfig = WindConfig()
-    gravity: Annotated[float, Field(gt=0, le=30)] = Field(9.81, description="Gravitational acceleration, m/s² (constant, section IV.A).")
+    gravity: Annotated[Union[Annotated[Annotated[float, Field(gt=0, le=30)], Tag("gravity-value")],
+                             Annotated[GravityConfig, Tag("gravity-model")]],
+                       Discriminator(_gravity_kind, custom_error_type="gravity",
+                                     custom_error_message="gravity must be a number (m/s²) or {model: constant | wgs84}")] = Field(
+        9.81, description="Gravitational acceleration, m/s² (constant, section IV.A), or {model: wgs84} for gravity "
+                          "against latitude and height.")
+    earth_rotation: bool = Field(
+        False, description="Add the Coriolis and centrifugal accelerations of the Earth's rotation at the site's "
+                           "latitude to the flat-Earth ENU equations (worth it above about 30 km).")
 
 
 # ======================================================================== aerodynamics

@@ -14,11 +14,12 @@ import math
 from numba import njit
 
 from . import layout as L
+from .bookkeeping import A_CDA, A_CDA0, A_FILL_T, A_OPEN_IDX, A_OPEN_T, A_VOL0
 from .interpolation import interp1, interp2
 
 __all__ = [
-    "thrust_at", "next_thrust_breakpoint", "gravity_body", "body_aero", "fin_aero", "aero_forces",
-    "actuator_force", "parachute_force",
+    "thrust_at", "next_thrust_breakpoint", "gravity_at", "gravity_body", "body_aero", "fin_aero", "aero_forces",
+    "actuator_force", "parachute_force", "canopy", "earth_rotation_accel",
 ]
 
 _INF = 1.0e300
@@ -53,6 +54,15 @@ def next_thrust_breakpoint(t, prm, motor):
 
 
 # ----------------------------------------------------------------- gravity C_BI F_I^g
+@njit(cache=True, inline="always")
+def gravity_at(prm, z):
+    """Gravity at height ``z`` above sea level, g₀ (1 − k₁ z + k₂ z²), m/s² (:mod:`gncsim.environment.gravity`).
+
+    With k₁ = k₂ = 0 (a constant gravity) this is g₀ exactly.
+    """
+    return prm[L.P_GRAVITY] * (1.0 - prm[L.P_GRAVITY_K1] * z + prm[L.P_GRAVITY_K2] * z * z)
+
+
 @njit(cache=True)
 def gravity_body(c, m, g):
     """Weight in the body frame, C_BI·(0, 0, −m g), the first term of eq. (14)."""
@@ -180,6 +190,25 @@ def aero_forces(prm, aero, fins, delta, u, v, w, vair, vperp, alpha, mach, qbar,
     return fax, fay, faz, max_ * kcm, may * kcm, maz * kcm
 
 
+# ----------------------------------------------------------------- Earth rotation
+@njit(cache=True, inline="always")
+def earth_rotation_accel(prm, x, y, z, vx, vy, vz):
+    """Coriolis and centrifugal accelerations in the launch-site ENU frame, −2 Ω×v − Ω×(Ω×r), m/s².
+
+    Ω is the Earth's rate in ENU (zeros without ``earth_rotation``); v the velocity relative to the
+    Earth; r the position from the launch point (the centrifugal acceleration there is part of g).
+    """
+    ox, oy, oz = prm[L.P_EARTH_RATE_E], prm[L.P_EARTH_RATE_N], prm[L.P_EARTH_RATE_U]
+    rz = z - prm[L.P_Z_GROUND]
+    cx = oy * rz - oz * y
+    cy = oz * x - ox * rz
+    cz = ox * y - oy * x
+    ax = -2.0 * (oy * vz - oz * vy) - (oy * cz - oz * cy)
+    ay = -2.0 * (oz * vx - ox * vz) - (oz * cx - ox * cz)
+    az = -2.0 * (ox * vy - oy * vx) - (ox * cy - oy * cx)
+    return ax, ay, az
+
+
 # ----------------------------------------------------------------- actuator F_B^d, M_B^d
 @njit(cache=True)
 def actuator_force(act):
@@ -202,3 +231,44 @@ def parachute_force(vx, vy, vz, wx, wy, wz, rho, cda):
     vr = math.sqrt(vrx * vrx + vry * vry + vrz * vrz)
     k = -0.5 * rho * cda * vr
     return k * vrx, k * vry, k * vrz, vr
+
+
+@njit(cache=True, inline="always")
+def canopy(t, prm, aux):
+    """Drag area (m²), added-air volume (m³) and its rate (m³/s) of the open canopy at ``t``.
+
+    The opening of parachute k starts at ``aux[A_OPEN_T]`` and lasts the filling time
+    t_f = ``aux[A_FILL_T]`` (0: an instant step, or an opening that is over). With τ = (t − t_open)/t_f clipped to [0, 1]
+    and the inflation fraction φ = τⁿ (n the parachute's filling exponent), the drag area
+    and the volume of air the canopy carries grow from those of the canopy it replaces
+    (S₀, V₀) to its own (S₁, V₁)::
+
+        C_D S(t) = S₀ + (S₁ − S₀) φ,    V(t) = V₀ + (V₁ − V₀) φ^{3/2}
+
+    (the volume goes as the cube of the inflated diameter, the drag area as its square).
+    """
+    cda1 = aux[A_CDA]
+    k = int(aux[A_OPEN_IDX])
+    if k < 0:
+        return cda1, 0.0, 0.0
+    base = L.P_INFLATION0 + L.INFLATION_STRIDE * k
+    vol1 = prm[base + 3]
+    tf = aux[A_FILL_T]
+    if tf <= 0.0:
+        return cda1, vol1, 0.0
+    # the phase machine ends the opening (fill time set to 0) at the step that reaches its end, so
+    # the last step of the opening sees the growth law up to τ = 1 and the next one the open canopy
+    tau = (t - aux[A_OPEN_T]) / tf
+    if tau > 1.0:
+        tau = 1.0
+    if tau < 0.0:
+        tau = 0.0
+    n = prm[base + 2]
+    phi = tau ** n
+    cda0 = aux[A_CDA0]
+    vol0 = aux[A_VOL0]
+    cda = cda0 + (cda1 - cda0) * phi
+    vol = vol0 + (vol1 - vol0) * phi ** 1.5
+    # dV/dt = 1.5 n (V1 − V0) τ^(1.5 n − 1) / t_f, finite at τ = 0 for n ≥ 2/3
+    dvol = 1.5 * n * (vol1 - vol0) * tau ** (1.5 * n - 1.0) / tf
+    return cda, vol, dvol

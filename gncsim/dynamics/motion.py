@@ -15,7 +15,7 @@ from numba import njit
 
 from . import layout as L
 from .environment import atmosphere_at, wind_at
-from .forces import actuator_force, aero_forces, gravity_body, parachute_force, thrust_at
+from .forces import actuator_force, aero_forces, canopy, earth_rotation_accel, gravity_at, gravity_body, parachute_force, thrust_at
 from .frames import body_to_inertial, dcm_bi, inertial_to_body, quaternion_rate
 from .mass import mass_flow, mass_properties
 
@@ -52,20 +52,39 @@ def _solve3(a, b0, b1, b2):
 
 
 @njit(cache=True, inline="always")
-def _descent(x, m, g, rho, a_snd, wx, wy, wz, cda, dx, diag):
-    """3-DOF parachute descent, eq. (16): attitude held at identity so that v_B = v_I."""
+def _descent(t, x, m, g, rho, a_snd, wx, wy, wz, prm, aux, dx, diag):
+    """3-DOF parachute descent, eq. (16), with the canopy's inflation and added mass: v_B = v_I.
+
+    The canopy carries an added (apparent) air mass m_a = ρ V (:func:`~gncsim.dynamics.forces.canopy`).
+    Air taken in from the wind (velocity w) is brought to the canopy's velocity v, so with
+    ṁ_a = ρ dV/dt the momentum balance of rocket and air is::
+
+        (m + m_a) dv/dt = F_D + m g − (v − w) max(ṁ_a, 0)
+
+    (the weight and the buoyancy of the carried air cancel; air let go keeps its momentum, and
+    the change of ρ with height during the opening is left out). The diagnostics' force is the riser
+    force on the rocket, m (dv/dt − g): the parachute drag itself once the canopy is steady.
+    """
+    cda, vol, dvol = canopy(t, prm, aux)
     fx, fy, fz, vr = parachute_force(x[3], x[4], x[5], wx, wy, wz, rho, cda)
+    ma = rho * vol
+    mdot = rho * dvol if dvol > 0.0 else 0.0
+    fx -= (x[3] - wx) * mdot
+    fy -= (x[4] - wy) * mdot
+    fz -= (x[5] - wz) * mdot
+    mt = m + ma
+    ex, ey, ez = earth_rotation_accel(prm, x[0], x[1], x[2], x[3], x[4], x[5])
     dx[0], dx[1], dx[2] = x[3], x[4], x[5]
-    dx[3], dx[4], dx[5] = fx / m, fy / m, (fz - m * g) / m
+    dx[3], dx[4], dx[5] = fx / mt + ex, fy / mt + ey, (fz - m * g) / mt + ez
     diag[D_AX], diag[D_AY], diag[D_AZ] = dx[3], dx[4], dx[5]
     diag[D_AIRSPEED] = vr
     diag[D_MACH] = vr / a_snd
     diag[D_QBAR] = 0.5 * rho * vr * vr
-    diag[D_FAX], diag[D_FAY], diag[D_FAZ] = fx, fy, fz
+    diag[D_FAX], diag[D_FAY], diag[D_FAZ] = m * dx[3], m * dx[4], m * (dx[5] + g)
 
 
 @njit(cache=True)
-def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
+def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
     """State derivative, eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5) with the forces of eq. (14) and moments of eq. (15).
 
     Parameters
@@ -80,8 +99,9 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
         parachute model of eq. (16); pre-launch, landed and failed do not move.
         Thrust acts in the rail and powered phases only (the powered phase
         ends at the burnout instant).
-    cda : float
-        Drag area of the open parachute, m² (descent phase).
+    aux : ndarray (N_AUX,)
+        The flight's bookkeeping row (:mod:`gncsim.dynamics.bookkeeping`): the open
+        parachute and its opening (descent phase), read only.
     prm : ndarray (N_PARAMS,)
         The flight's parameter row.
     tab : FlightTables
@@ -103,7 +123,7 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
         diag[k] = 0.0
     if phase == L.PRELAUNCH or phase == L.LANDED or phase == L.FAILED:
         return
-    g = prm[L.P_GRAVITY]
+    g = gravity_at(prm, x[2])
     m = x[13]
     # ---------------------------------------------------------- environment at the CG
     _, _, rho, a_snd = atmosphere_at(tab.atmosphere, x[2])
@@ -112,7 +132,7 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
     diag[D_RHO], diag[D_A] = rho, a_snd
 
     if phase == L.DESCENT:
-        _descent(x, m, g, rho, a_snd, wx, wy, wz, cda, dx, diag)
+        _descent(t, x, m, g, rho, a_snd, wx, wy, wz, prm, aux, dx, diag)
         return
 
     c = np.empty((3, 3))
@@ -153,9 +173,13 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
 
     dx[13] = mass_flow(thrust, prm)  # eq. (1)
 
+    # Coriolis and centrifugal terms of the rotating Earth (zeros without earth_rotation), body frame
+    vix, viy, viz = body_to_inertial(c, x[3], x[4], x[5])
+    eix, eiy, eiz = earth_rotation_accel(prm, x[0], x[1], x[2], vix, viy, viz)
+    ebx, eby, ebz = inertial_to_body(c, eix, eiy, eiz)
     if phase == L.RAIL:
         # attitude held to the rail, body-x force only
-        ax = fx / m
+        ax = fx / m + ebx
         diag[D_RAIL_ACCEL] = ax
         if x[3] <= 0.0 and ax < 0.0:
             ax = 0.0
@@ -167,9 +191,9 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
         vx, vy, vz = x[3], x[4], x[5]
         wbx, wby, wbz = x[10], x[11], x[12]
         # eq. (3)
-        dx[3] = fx / m - (wby * vz - wbz * vy)
-        dx[4] = fy / m - (wbz * vx - wbx * vz)
-        dx[5] = fz / m - (wbx * vy - wby * vx)
+        dx[3] = fx / m - (wby * vz - wbz * vy) + ebx
+        dx[4] = fy / m - (wbz * vx - wbx * vz) + eby
+        dx[5] = fz / m - (wbx * vy - wby * vx) + ebz
         # eq. (5)
         iw0 = inertia[0, 0] * wbx + inertia[0, 1] * wby + inertia[0, 2] * wbz
         iw1 = inertia[1, 0] * wbx + inertia[1, 1] * wby + inertia[1, 2] * wbz
@@ -177,19 +201,21 @@ def derivatives(t, x, phase, cda, prm, tab, delta, act, dx, diag):
         dx[10], dx[11], dx[12] = _solve3(inertia, mx - (wby * iw2 - wbz * iw1), my - (wbz * iw0 - wbx * iw2),
                                          mz - (wbx * iw1 - wby * iw0))
         # eq. (4) with Ω(ω) of eq. (7)
-        dx[6], dx[7], dx[8], dx[9] = quaternion_rate(x[6], x[7], x[8], x[9], wbx, wby, wbz)
+        # the attitude is to the ENU frame, which turns with the Earth at Ω: the rate relative to it is ω − C_BI Ω
+        obx, oby, obz = inertial_to_body(c, prm[L.P_EARTH_RATE_E], prm[L.P_EARTH_RATE_N], prm[L.P_EARTH_RATE_U])
+        dx[6], dx[7], dx[8], dx[9] = quaternion_rate(x[6], x[7], x[8], x[9], wbx - obx, wby - oby, wbz - obz)
     # eq. (2): position rate is the body velocity rotated to the inertial frame (C_BI transposed)
     dx[0], dx[1], dx[2] = body_to_inertial(c, vx, vy, vz)
     # inertial acceleration a_I = C_BI^T F_B / m
     if phase == L.RAIL:
         bx, by, bz = dx[3], 0.0, 0.0
     else:
-        bx, by, bz = fx / m, fy / m, fz / m
+        bx, by, bz = fx / m + ebx, fy / m + eby, fz / m + ebz
     diag[D_AX], diag[D_AY], diag[D_AZ] = body_to_inertial(c, bx, by, bz)
 
 
 @njit(cache=True)
-def rk4_step(t, x, h, phase, cda, prm, tab, delta, act, out, diag0):
+def rk4_step(t, x, h, phase, aux, prm, tab, delta, act, out, diag0):
     """One classical fourth-order Runge–Kutta step of size ``h`` of eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5); renormalises the quaternion.
 
     ``diag0`` receives the diagnostics at the start of the step.
@@ -201,16 +227,16 @@ def rk4_step(t, x, h, phase, cda, prm, tab, delta, act, out, diag0):
     k4 = np.empty(n)
     tmp = np.empty(n)
     dg = np.empty(N_DIAG)
-    derivatives(t, x, phase, cda, prm, tab, delta, act, k1, diag0)
+    derivatives(t, x, phase, aux, prm, tab, delta, act, k1, diag0)
     for k in range(n):
         tmp[k] = x[k] + 0.5 * h * k1[k]
-    derivatives(t + 0.5 * h, tmp, phase, cda, prm, tab, delta, act, k2, dg)
+    derivatives(t + 0.5 * h, tmp, phase, aux, prm, tab, delta, act, k2, dg)
     for k in range(n):
         tmp[k] = x[k] + 0.5 * h * k2[k]
-    derivatives(t + 0.5 * h, tmp, phase, cda, prm, tab, delta, act, k3, dg)
+    derivatives(t + 0.5 * h, tmp, phase, aux, prm, tab, delta, act, k3, dg)
     for k in range(n):
         tmp[k] = x[k] + h * k3[k]
-    derivatives(t + h, tmp, phase, cda, prm, tab, delta, act, k4, dg)
+    derivatives(t + h, tmp, phase, aux, prm, tab, delta, act, k4, dg)
     for k in range(n):
         out[k] = x[k] + h / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
     qn = math.sqrt(out[6] ** 2 + out[7] ** 2 + out[8] ** 2 + out[9] ** 2)

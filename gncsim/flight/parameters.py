@@ -321,6 +321,13 @@ def _chute_deployment(model: FlightModel, k: int) -> tuple[float, float, float]:
     return (TRIGGER_KINDS.index(c.trigger), c.trigger_value, c.delay)
 
 
+def _chute_inflation(model: FlightModel, k: int) -> tuple[float, float, float, float]:
+    chutes = model.rocket.parachutes
+    if k >= len(chutes) or chutes[k].inflation is None:
+        return (0.0, 0.0, 1.0, 0.0)
+    return chutes[k].inflation.columns()
+
+
 def _entries() -> list[Parameter]:
     rocket = lambda m: m.rocket  # noqa: E731
     env = lambda m: m.environment  # noqa: E731
@@ -411,6 +418,13 @@ def _entries() -> list[Parameter]:
         Parameter(name="site_elevation", kind="fixed", columns=("z_ground",), pack=lambda m: (env(m).site.elevation,),
                   path=("environment", "site", "elevation"), sources=(), unit="m",
                   description="height of the launch point above sea level (the atmosphere table starts there)"),
+        Parameter(name="gravity_height", kind="fixed", columns=("gravity_k1", "gravity_k2"),
+                  pack=lambda m: (env(m).gravity_k1, env(m).gravity_k2), sources=(),
+                  description="free-air coefficients k1 (1/m), k2 (1/m²) of g(z) = g0 (1 − k1 z + k2 z²); "
+                              "zeros: constant gravity"),
+        Parameter(name="earth_rate", kind="fixed", columns=("earth_rate_e", "earth_rate_n", "earth_rate_u"),
+                  pack=lambda m: env(m).earth_rate, sources=(),
+                  description="Earth's rotation rate in the launch-site ENU frame, rad/s; zeros: no rotation"),
         Parameter(name="gravity", columns=("gravity",), read=lambda m: env(m).gravity,
                   path=("environment", "gravity"), unit="m/s^2", interval=POSITIVE,
                   description="gravitational acceleration (constant, section IV.A)"),
@@ -461,6 +475,12 @@ def _entries() -> list[Parameter]:
                       columns=(f"chute{k}_trigger", f"chute{k}_value", f"chute{k}_delay"),
                       pack=(lambda k: lambda m: _chute_deployment(m, k))(k), sources=(),
                       description=f"trigger kind, trigger value and opening delay of parachute {k}"),
+            Parameter(name=f"chute{k}_inflation", kind="fixed",
+                      columns=(f"chute{k}_fill_time", f"chute{k}_fill_distance", f"chute{k}_fill_exponent",
+                               f"chute{k}_added_volume"),
+                      pack=(lambda k: lambda m: _chute_inflation(m, k))(k), sources=(),
+                      description=f"filling time (s), filling distance (m), growth exponent and added-air volume "
+                                  f"(m³) of parachute {k}; zeros: an instant opening"),
         ]
     return e
 

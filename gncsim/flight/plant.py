@@ -391,6 +391,8 @@ class Plant:
             states[i, 0:3] = (0.0, 0.0, prm[ix("z_ground")])
             states[i, 6:10] = K.quat_from_dcm_bi(c)
             states[i, 13] = prm[ix("m_wet")]
+            # at rest on the rotating Earth: the inertial body rate is the Earth's (zero without earth_rotation)
+            states[i, 10:13] = c @ prm[[ix("earth_rate_e"), ix("earth_rate_n"), ix("earth_rate_u")]]
         phases = np.full(n, L.PRELAUNCH, dtype=np.int64)
         aux = np.zeros((n, K.N_AUX))
         aux[:, K.A_NEXT_CHUTE] = 0.0
@@ -400,6 +402,7 @@ class Plant:
         aux[:, K.A_RX:K.A_RZ + 1] = states[:, 0:3]
         aux[:, K.A_LAST_LOG] = -np.inf
         aux[:, K.A_LIFTOFF] = np.nan
+        aux[:, K.A_OPEN_IDX] = -1.0
         events = np.full((n, L.N_EVENTS), np.nan)
         events[:, L.E_FAILURE] = 0.0
         return states, phases, aux, events

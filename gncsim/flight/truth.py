@@ -22,8 +22,8 @@ import numpy as np
 from numba import njit
 
 from ..dynamics import layout as L
-from ..dynamics.bookkeeping import A_CDA
 from ..dynamics.environment import atmosphere_at, wind_at
+from ..dynamics.forces import gravity_at
 from ..dynamics.frames import body_to_inertial, dcm_bi, inertial_to_body
 from ..dynamics.mass import cg_rate, mass_properties
 from ..dynamics.motion import D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_THRUST, N_DIAG, derivatives
@@ -135,7 +135,7 @@ def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, ou
         prm = params[i]
         tab = flight_tables(tables, i)
         act = actuator_fm[i]
-        derivatives(t, x, phase, aux[i, A_CDA], prm, tab, deltas[i], act, dx, diag)
+        derivatives(t, x, phase, aux[i], prm, tab, deltas[i], act, dx, diag)
         dcm_bi(x[6:10], c)
         r = out[i]
         r[_POS], r[_POS + 1], r[_POS + 2] = x[0], x[1], x[2]
@@ -147,7 +147,7 @@ def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, ou
         for k in range(4):
             r[_QUAT + k] = x[6 + k]
         r[_ACC_I], r[_ACC_I + 1], r[_ACC_I + 2] = diag[D_AX], diag[D_AY], diag[D_AZ]
-        g = prm[L.P_GRAVITY]
+        g = gravity_at(prm, x[2])
         r[_SF_B], r[_SF_B + 1], r[_SF_B + 2] = specific_force_body(phase, x, c, g, dx, diag, act)
         m = x[13]
         r[_MASS] = m
