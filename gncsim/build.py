@@ -125,7 +125,7 @@ def estimator_source(loaded: LoadedRocket, geometry: RocketGeometry, moment_refe
 
     mach = default_mach_grid()
     mach = mach[mach <= loaded.config.aero.mach_max + 1e-9]
-    return estimate_tables(geometry, mach=mach)
+    return estimate_tables(geometry, mach=mach, fin_body_interference=loaded.config.aero.fin_body_interference)
 
 
 @AERO_SOURCES.register("datcom")

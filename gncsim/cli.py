@@ -167,9 +167,23 @@ def validate(rocket: Path = typer.Argument(..., help="Rocket file, or Monte Carl
                f"diameter {r.geometry.diameter:.4f} m, "
                f"{sum(f.count for f in r.geometry.fin_sets)} fins, motor {r.motor.name} "
                f"({r.motor.total_impulse:.0f} N·s, {r.motor.burn_time:.2f} s), static margin at Mach 0.3 "
-               f"{margins['wet']:.2f} cal, {len(r.parachutes)} parachute(s)")
+               f"{margins['wet']:.2f} cal{_interference_margins_text(r)}, {len(r.parachutes)} parachute(s)")
     for w in warnings:
         typer.echo(f"warning: {w.format()}", err=True)
+
+
+def _interference_margins_text(rocket) -> str:
+    """The estimator's static margin at Mach 0.3 (wet mass) with each fin–body interference model."""
+    import numpy as np
+
+    from .aero.estimator import FIN_BODY_INTERFERENCE, estimate_tables
+
+    parts = []
+    for model in FIN_BODY_INTERFERENCE:
+        tables = estimate_tables(rocket.geometry, mach=np.array([0.2, 0.3, 0.4]), fin_body_interference=model)
+        margin = (tables.cp(0.3) - rocket.mass.cg(rocket.mass.wet_mass)) / rocket.geometry.diameter
+        parts.append(f"{model}{' (OpenRocket)' if model == 'barrowman' else ''} {margin:.2f} cal")
+    return f" (estimator, fin-body interference {' / '.join(parts)})"
 
 
 def _aero_table_text(tables, title: str) -> str:

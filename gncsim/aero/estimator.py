@@ -11,7 +11,8 @@ rocket:
   viscous crossflow (NASA TR R-474) at angle of attack;
 * fins: Diederich's lift-curve slope (DATCOM 4.1.3.2) subsonic, Ackeret's
   ``4/β`` with a tip-loss factor supersonic, a cubic Hermite join in the
-  transonic band, and fin–body interference ``K = (1 + τ)²`` (NACA Report 1307);
+  transonic band, and fin–body interference ``K = (1 + τ)²`` (NACA Report 1307;
+  the default) or Barrowman's ``1 + τ`` (as OpenRocket and RocketPy);
 * axial force: the drag build-up of :mod:`gncsim.aero.drag_buildup`.
 """
 
@@ -36,6 +37,7 @@ __all__ = [
     "crossflow_drag_coefficient",
     "body_normal_force",
     "fin_span_ratio",
+    "FIN_BODY_INTERFERENCE",
     "interference_factor",
     "fin_count_factor",
     "fin_aspect_ratio",
@@ -222,14 +224,29 @@ def fin_span_ratio(finset: FinSet) -> float:
     return finset.body_radius / (finset.span + finset.body_radius)
 
 
-def interference_factor(finset: FinSet) -> float:
-    """Fin–body interference ``K = K_W(B) + K_B(W) ≈ (1 + τ)²``.
+#: Fin–body interference models of :func:`interference_factor` (``aero.fin_body_interference``).
+FIN_BODY_INTERFERENCE = ("slender_body", "barrowman")
 
-    Slender-body value of NACA Report 1307 (Pitts, Nielsen, Kaattari): it
-    counts the fin lift increased by the body and the lift the fins carry
-    onto the body, so the fin tables include the carry-over.
+
+def interference_factor(finset: FinSet, model: str = "slender_body") -> float:
+    """Fin–body interference factor of a fin panel.
+
+    * ``"slender_body"``: ``K = K_W(B) + K_B(W) ≈ (1 + τ)²``, the slender-body
+      value of NACA Report 1307 (Pitts, Nielsen, Kaattari). It counts the fin
+      lift increased by the body and the lift the fins carry onto the body, so
+      the fin tables include the carry-over. Digital DATCOM agrees with it.
+    * ``"barrowman"``: ``K = 1 + τ``, Barrowman's factor (Barrowman 1967; Niskanen
+      eq. (3.46)), used by OpenRocket and RocketPy. It has no carry-over onto
+      the body, so the fins lift less and the CP lies further forward.
+
+    τ is :func:`fin_span_ratio`.
     """
-    return (1.0 + fin_span_ratio(finset)) ** 2
+    tau = fin_span_ratio(finset)
+    if model == "slender_body":
+        return (1.0 + tau) ** 2
+    if model == "barrowman":
+        return 1.0 + tau
+    raise ValueError(f"unknown fin-body interference model {model!r}; expected one of {', '.join(FIN_BODY_INTERFERENCE)}")
 
 
 def fin_count_factor(count: int) -> float:
@@ -290,7 +307,8 @@ def _blend(f_sub, f_sup, mach, band=TRANSONIC_BAND):
     return np.where(M <= m0, f_sub(np.minimum(M, m0)), np.where(M >= m1, f_sup(np.maximum(M, m1)), mid))
 
 
-def fin_normal_force_slope(finset: FinSet, mach, reference_area: float, *, interference: bool = True):
+def fin_normal_force_slope(finset: FinSet, mach, reference_area: float, *, interference: bool = True,
+                           interference_model: str = "slender_body"):
     """Normal-force slope of ONE fin panel, per rad, on the rocket reference area.
 
     * Subsonic (M ≤ 0.9): Diederich's semi-empirical lift-curve slope of the
@@ -316,11 +334,13 @@ def fin_normal_force_slope(finset: FinSet, mach, reference_area: float, *, inter
         Rocket reference area, m².
     interference : bool
         Include the fin–body and fin–fin interference factors.
+    interference_model : {"slender_body", "barrowman"}
+        The fin–body factor of :func:`interference_factor`.
     """
     cna = _blend(lambda m: _diederich(finset, m), lambda m: _ackeret(finset, m), mach)
     cna = cna * finset.area / reference_area
     if interference:
-        cna = cna * interference_factor(finset) * fin_count_factor(finset.count)
+        cna = cna * interference_factor(finset, interference_model) * fin_count_factor(finset.count)
     return cna
 
 
@@ -372,6 +392,7 @@ def estimate_tables(
     reference_length: float | None = None,
     fin_profile: str | None = None,
     exhaust_radius: float | None = None,
+    fin_body_interference: str = "slender_body",
 ) -> AeroTables:
     """Estimate the aerodynamic tables of a rocket from its geometry.
 
@@ -396,6 +417,8 @@ def estimate_tables(
     exhaust_radius : float, optional
         Base radius the exhaust fills when the motor burns (power-on base drag);
         see :func:`gncsim.aero.drag_buildup.drag_breakdown`.
+    fin_body_interference : {"slender_body", "barrowman"}
+        Fin–body interference model (:func:`interference_factor`).
 
     Returns
     -------
@@ -407,6 +430,9 @@ def estimate_tables(
         :func:`~gncsim.aero.drag_buildup.axial_alpha_factor`. ``source`` is
         ``"estimator"``; ``notes`` holds the component build-up.
     """
+    if fin_body_interference not in FIN_BODY_INTERFERENCE:
+        raise ValueError(f"unknown fin-body interference model {fin_body_interference!r}; "
+                         f"expected one of {', '.join(FIN_BODY_INTERFERENCE)}")
     M = default_mach_grid() if mach is None else np.asarray(mach, dtype=float)
     a = default_alpha_grid() if alpha is None else np.asarray(alpha, dtype=float)
     a_ref = geometry.reference_area
@@ -418,7 +444,7 @@ def estimate_tables(
     fin_r = np.zeros(n_sets)
     fin_slopes = []
     for k, fs in enumerate(geometry.fin_sets):
-        slope = np.asarray(fin_normal_force_slope(fs, M, a_ref), dtype=float)
+        slope = np.asarray(fin_normal_force_slope(fs, M, a_ref, interference_model=fin_body_interference), dtype=float)
         fin_slopes.append(slope)
         fin_cn[k] = slope[:, None] * np.sin(a)[None, :]
         fin_xcp[k] = fin_cp(fs, M)
@@ -433,12 +459,14 @@ def estimate_tables(
 
     cna_body, xcp_body = body_normal_force_slope(geometry)
     notes = {
-        "method": "Barrowman/Jorgensen body, Diederich/Ackeret fins with K=(1+tau)^2, OpenRocket-class drag build-up",
+        "method": "Barrowman/Jorgensen body, Diederich/Ackeret fins with K="
+                  + ("(1+tau)^2" if fin_body_interference == "slender_body" else "1+tau") + ", OpenRocket-class drag build-up",
+        "fin_body_interference": fin_body_interference,
         "transonic_band": TRANSONIC_BAND,
         "body_components": body_components(geometry),
         "body_cn_alpha": cna_body,
         "body_xcp": xcp_body,
-        "fin_interference": [interference_factor(fs) for fs in geometry.fin_sets],
+        "fin_interference": [interference_factor(fs, fin_body_interference) for fs in geometry.fin_sets],
         "fin_panel_cn_alpha": fin_slopes,
         "fin_profile": fin_profile,
         "altitude": altitude,

@@ -344,6 +344,10 @@ class AeroConfig(_Strict):
     grid: DatcomGridConfig = DatcomGridConfig()
     drag_curve: DragCurveConfig | None = None
     mach_max: Annotated[float, Field(ge=0.5, le=3)] = Field(3.0, description="Highest Mach number of the estimator's tables.")
+    fin_body_interference: Literal["slender_body", "barrowman"] = Field(
+        "slender_body", description="Estimator: fin-body interference factor. 'slender_body': (1 + tau)^2 of NACA "
+                                    "Report 1307, with the fin lift carried onto the body, as DATCOM (default); "
+                                    "'barrowman': 1 + tau, as OpenRocket and RocketPy (docs/aero.md).")
 
     @field_validator("executable", mode="before")
     @classmethod
