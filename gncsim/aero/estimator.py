@@ -5,10 +5,12 @@ Turns a :class:`~gncsim.vehicle.geometry.RocketGeometry` into
 paper section IV.B, with methods chosen to match Digital DATCOM on the test
 rocket:
 
-* body (nose, tube, transitions): Barrowman's slender-body normal force
+* body (nose, tube, transitions): slender-body normal force
   ``CNα = 2 (A₂ − A₁)/A_ref`` per component with the CP from the volume
-  (Niskanen, OpenRocket technical documentation sec. 3.2.1), plus Jorgensen's
-  viscous crossflow (NASA TR R-474) at angle of attack;
+  (Barrowman; Niskanen, OpenRocket technical documentation sec. 3.2.1), with
+  DATCOM 4.2.1.1's apparent-mass factor and no boat-tail lift aft of the end
+  of potential flow (or Barrowman's unchanged), plus Jorgensen's viscous
+  crossflow (NASA TR R-474) at angle of attack;
 * fins: Diederich's lift-curve slope (DATCOM 4.1.3.2) subsonic, Ackeret's
   ``4/β`` with a tip-loss factor supersonic, a cubic Hermite join in the
   transonic band, and fin–body interference ``K = (1 + τ)²`` (NACA Report 1307;
@@ -31,6 +33,9 @@ __all__ = [
     "default_mach_grid",
     "default_alpha_grid",
     "nose_properties",
+    "BODY_METHODS",
+    "apparent_mass_factor",
+    "potential_flow_end",
     "body_components",
     "body_normal_force_slope",
     "crossflow_factor",
@@ -102,40 +107,99 @@ def nose_properties(nose: Nose, n: int = 800) -> dict:
     return {"volume": volume, "planform_area": plan, "planform_centroid": centroid, "cp": (nose.length * a_base - volume) / a_base}
 
 
-def body_components(geometry: RocketGeometry) -> list[dict]:
-    """Barrowman normal-force slope and CP of each body component.
+def apparent_mass_factor(fineness: float) -> float:
+    """Munk's apparent-mass factor ``k₂ − k₁`` of a prolate spheroid of fineness ``l/d``.
 
-    ``CNα = 2 (A(l) − A(0))/A_ref`` and ``X = x₀ + (l A(l) − V)/(A(l) − A(0))``
-    (Barrowman; Niskanen eqs. (3.18) and (3.28)). The cylindrical tube carries no
-    potential normal force. A boat tail (``A(l) < A(0)``) has a negative slope.
+    Lamb's closed form (Lamb, *Hydrodynamics*, §373; the curve of DATCOM 4.2.1.1):
+    with the eccentricity ``e = √(1 − 1/f²)`` and ``L = ln((1 + e)/(1 − e))``,
+    ``α₀ = 2(1 − e²)(L/2 − e)/e³``, ``β₀ = 1/e² − (1 − e²) L/(2e³)``,
+    ``k₁ = α₀/(2 − α₀)`` and ``k₂ = β₀/(2 − β₀)``. It tends to 1 for a slender
+    body (0.96 at l/d = 10, 0.99 at 20) and to 0 for a sphere.
+    """
+    f = max(float(fineness), 1.0 + 1e-9)
+    e = math.sqrt(1.0 - 1.0 / f**2)
+    L = math.log((1.0 + e) / (1.0 - e))
+    a0 = 2.0 * (1.0 - e**2) * (0.5 * L - e) / e**3
+    b0 = 1.0 / e**2 - (1.0 - e**2) * L / (2.0 * e**3)
+    return b0 / (2.0 - b0) - a0 / (2.0 - a0)
+
+
+def potential_flow_end(geometry: RocketGeometry) -> float:
+    """Station ``x₀`` aft of which the body's lift is no longer potential, m (DATCOM 4.2.1.1).
+
+    ``x₀ = 0.378 l + 0.527 x₁`` (DATCOM 4.2.1.1, eq. 4.2.1.1-a), with ``x₁`` the
+    station where ``dS/dx`` is most negative (the largest radius of the steepest
+    contracting transition; ``x₁ = l`` when the body never contracts). Aft of
+    ``x₀`` the boundary layer thickens and separates on a contracting body, so the
+    negative lift that slender-body theory gives a boat tail is not realised there.
+    """
+    length = geometry.length
+    x1, slope_min = length, 0.0
+    for t in geometry.transitions:
+        if t.aft_radius < t.fore_radius and t.length > 0:
+            ds_dx = 2.0 * math.pi * t.fore_radius * (t.aft_radius - t.fore_radius) / t.length
+            if ds_dx < slope_min:
+                slope_min, x1 = ds_dx, t.station
+    return 0.378 * length + 0.527 * x1
+
+
+#: Body methods of :func:`body_components`.
+BODY_METHODS = ("datcom", "barrowman")
+
+
+def body_components(geometry: RocketGeometry, method: str = "datcom") -> list[dict]:
+    """Potential normal-force slope and CP of each body component (DATCOM 4.2.1.1 with Barrowman's components).
+
+    Slender-body theory (Barrowman; Niskanen eqs. (3.18) and (3.28)) gives each
+    nose or transition ``CNα = 2 (A(l) − A(0))/A_ref`` at
+    ``X = x₀ + (l A(l) − V)/(A(l) − A(0))``. As in DATCOM's method for bodies
+    (4.2.1.1), every slope is multiplied by the apparent-mass factor
+    :func:`apparent_mass_factor` of the body's fineness, and a contracting
+    transition (boat tail) contributes only the part ahead of
+    :func:`potential_flow_end`: the negative lift of a boat tail aft of ``x₀``
+    is lost to the thick boundary layer there. Expanding transitions keep their
+    full slope. The cylindrical tube carries no potential normal force.
+
+    ``method="barrowman"`` is Barrowman's method unchanged (OpenRocket, RocketPy):
+    no apparent-mass factor, and every transition with its full slope, so a boat
+    tail has its whole negative lift.
 
     Returns
     -------
     list of dict
-        One entry per nose and transition: ``name``, ``cn_alpha`` (per rad) and
-        ``xcp`` (m from the nose tip).
+        One entry per nose and transition with a non-zero slope: ``name``,
+        ``cn_alpha`` (per rad) and ``xcp`` (m from the nose tip).
     """
+    if method not in BODY_METHODS:
+        raise ValueError(f"unknown body method {method!r}; expected one of {', '.join(BODY_METHODS)}")
     a_ref = geometry.reference_area
+    datcom = method == "datcom"
+    k = apparent_mass_factor(geometry.length / geometry.diameter) if datcom else 1.0
+    x0 = potential_flow_end(geometry) if datcom else math.inf
     nose = geometry.nose
     props = nose_properties(nose)
-    comps = [{"name": "nose", "cn_alpha": 2.0 * math.pi * nose.base_radius**2 / a_ref, "xcp": props["cp"]}]
+    comps = [{"name": "nose", "cn_alpha": k * 2.0 * math.pi * nose.base_radius**2 / a_ref, "xcp": props["cp"]}]
     for i, t in enumerate(geometry.transitions):
-        a1, a2 = math.pi * t.fore_radius**2, math.pi * t.aft_radius**2
-        if abs(a2 - a1) < 1e-15:
+        r1, r2, length = t.fore_radius, t.aft_radius, t.length
+        if r2 < r1:  # a boat tail: only the part ahead of x0 lifts
+            length = min(max(x0 - t.station, 0.0), t.length)
+            r2 = t.fore_radius + (t.aft_radius - t.fore_radius) * (length / t.length if t.length > 0 else 1.0)
+        a1, a2 = math.pi * r1**2, math.pi * r2**2
+        if abs(a2 - a1) < 1e-15 or length <= 0.0:
             continue
-        vol = math.pi * t.length * (t.fore_radius**2 + t.fore_radius * t.aft_radius + t.aft_radius**2) / 3.0
+        vol = math.pi * length * (r1**2 + r1 * r2 + r2**2) / 3.0
         comps.append(
             {
                 "name": f"transition{i}",
-                "cn_alpha": 2.0 * (a2 - a1) / a_ref,
-                "xcp": t.station + (t.length * a2 - vol) / (a2 - a1),
+                "cn_alpha": k * 2.0 * (a2 - a1) / a_ref,
+                "xcp": t.station + (length * a2 - vol) / (a2 - a1),
             }
         )
     return comps
 
 
-def body_normal_force_slope(geometry: RocketGeometry) -> tuple[float, float]:
-    """Potential (Barrowman) body normal-force slope and its CP.
+def body_normal_force_slope(geometry: RocketGeometry, method: str = "datcom") -> tuple[float, float]:
+    """Potential body normal-force slope and its CP, the sum of :func:`body_components` (``method`` is theirs).
 
     Returns
     -------
@@ -144,7 +208,7 @@ def body_normal_force_slope(geometry: RocketGeometry) -> tuple[float, float]:
     xcp : float
         Moment-weighted CP, m from the nose tip.
     """
-    comps = body_components(geometry)
+    comps = body_components(geometry, method)
     cna = sum(c["cn_alpha"] for c in comps)
     moment = sum(c["cn_alpha"] * c["xcp"] for c in comps)
     xcp = moment / cna if abs(cna) > 1e-9 else comps[0]["xcp"]
@@ -181,7 +245,7 @@ def _body_planform(geometry: RocketGeometry, n: int = 2000) -> tuple[float, floa
     return area, moment / area
 
 
-def body_normal_force(geometry: RocketGeometry, mach, alpha) -> tuple[np.ndarray, np.ndarray]:
+def body_normal_force(geometry: RocketGeometry, mach, alpha, method: str = "datcom") -> tuple[np.ndarray, np.ndarray]:
     """Body normal-force coefficient and CP over (Mach, α).
 
     Jorgensen (NASA TR R-474, eq. (1)), extended to Barrowman components:
@@ -198,6 +262,8 @@ def body_normal_force(geometry: RocketGeometry, mach, alpha) -> tuple[np.ndarray
         The rocket.
     mach, alpha : array_like
         Grids of Mach number and angle of attack (rad).
+    method : {"datcom", "barrowman"}
+        Potential slope of :func:`body_components`.
 
     Returns
     -------
@@ -205,7 +271,7 @@ def body_normal_force(geometry: RocketGeometry, mach, alpha) -> tuple[np.ndarray
     """
     M = np.atleast_1d(np.asarray(mach, dtype=float))[:, None]
     a = np.atleast_1d(np.asarray(alpha, dtype=float))[None, :]
-    cna, x_pot = body_normal_force_slope(geometry)
+    cna, x_pot = body_normal_force_slope(geometry, method)
     plan, x_plan = _body_planform(geometry)
     eta = crossflow_factor(geometry.length / geometry.diameter)
     cn_pot = cna * np.sin(a) * np.cos(a) * np.cos(0.5 * a) * np.ones_like(M)
@@ -418,7 +484,11 @@ def estimate_tables(
         Base radius the exhaust fills when the motor burns (power-on base drag);
         see :func:`gncsim.aero.drag_buildup.drag_breakdown`.
     fin_body_interference : {"slender_body", "barrowman"}
-        Fin–body interference model (:func:`interference_factor`).
+        The method family. ``"slender_body"``: the fin–body factor (1 + τ)² and
+        DATCOM's body (:func:`body_components` with ``method="datcom"``), the
+        pair Digital DATCOM agrees with. ``"barrowman"``: Barrowman's method
+        throughout, as OpenRocket and RocketPy: the factor 1 + τ and the
+        Barrowman body with the whole boat-tail lift (:func:`interference_factor`).
 
     Returns
     -------
@@ -436,7 +506,8 @@ def estimate_tables(
     M = default_mach_grid() if mach is None else np.asarray(mach, dtype=float)
     a = default_alpha_grid() if alpha is None else np.asarray(alpha, dtype=float)
     a_ref = geometry.reference_area
-    body_cn, body_xcp = body_normal_force(geometry, M, a)
+    body_method = "datcom" if fin_body_interference == "slender_body" else "barrowman"
+    body_cn, body_xcp = body_normal_force(geometry, M, a, body_method)
 
     n_sets = len(geometry.fin_sets)
     fin_cn = np.zeros((n_sets, len(M), len(a)))
@@ -457,13 +528,14 @@ def estimate_tables(
     ca_off = drag["ca0_power_off"][:, None] * factor
     ca_on = drag["ca0_power_on"][:, None] * factor
 
-    cna_body, xcp_body = body_normal_force_slope(geometry)
+    cna_body, xcp_body = body_normal_force_slope(geometry, body_method)
     notes = {
         "method": "Barrowman/Jorgensen body, Diederich/Ackeret fins with K="
                   + ("(1+tau)^2" if fin_body_interference == "slender_body" else "1+tau") + ", OpenRocket-class drag build-up",
         "fin_body_interference": fin_body_interference,
         "transonic_band": TRANSONIC_BAND,
-        "body_components": body_components(geometry),
+        "body_method": body_method,
+        "body_components": body_components(geometry, body_method),
         "body_cn_alpha": cna_body,
         "body_xcp": xcp_body,
         "fin_interference": [interference_factor(fs, fin_body_interference) for fs in geometry.fin_sets],

@@ -18,8 +18,10 @@ from gncsim.aero.estimator import (
     fin_normal_force_slope,
     fin_rcp,
     fin_span_ratio,
+    apparent_mass_factor,
     interference_factor,
     nose_properties,
+    potential_flow_end,
 )
 from gncsim.vehicle.geometry import FinSet, Nose, RocketGeometry, Transition
 
@@ -72,21 +74,25 @@ def test_cp_within_half_calibre_of_datcom_at_mach_0_3(tables):
 
 
 def test_subsonic_build_up_reproduces_hand_check(tables):
-    # Barrowman body 2.0 at 0.139 m + Diederich fins with K = (1+τ)² → 13.44/rad at 1.237 m (DESIGN.md).
-    assert tables.cn_alpha(0.3) == pytest.approx(13.44, abs=0.05)
-    assert tables.cp(0.3) == pytest.approx(1.237, abs=0.003)
+    # Barrowman body 2.0 at 0.139 m + Diederich fins with K = (1+τ)² → 13.44/rad at 1.237 m (DESIGN.md);
+    # DATCOM 4.2.1.1 scales the body by k₂ − k₁ = 0.968 (Lamb, l/d = 15): body 1.936, fins 11.44 at 1.38 + 0.0
+    k = apparent_mass_factor(15.0)
+    fins = 13.44 - 2.0
+    assert tables.cn_alpha(0.3) == pytest.approx(2.0 * k + fins, abs=0.05)
+    x_fins = (13.44 * 1.237 - 2.0 * 0.139) / fins
+    assert tables.cp(0.3) == pytest.approx((2.0 * k * 0.139 + fins * x_fins) / (2.0 * k + fins), abs=0.003)
 
 
 def test_supersonic_cn_alpha_hand_check(tables):
-    # Ackeret 4/β (1 − 1/(2βA)) × K at M 2: 10.19/rad (DESIGN.md).
-    assert tables.cn_alpha(2.0) == pytest.approx(10.19, abs=0.05)
+    # Ackeret 4/β (1 − 1/(2βA)) × K at M 2: 10.19/rad with the Barrowman body 2.0 (DESIGN.md); body 2(k₂ − k₁)
+    assert tables.cn_alpha(2.0) == pytest.approx(10.19 - 2.0 * (1.0 - apparent_mass_factor(15.0)), abs=0.05)
 
 
 def test_body_alone_matches_barrowman_and_datcom():
     t = estimate_tables(datcom_rocket(fins=False))
     assert t.n_fin_sets == 0
-    assert t.cn_alpha(0.3) == pytest.approx(2.0, abs=0.02)
-    assert t.cn_alpha(0.3) == pytest.approx(1.94, rel=0.05)
+    # DATCOM's body alone (rocket_body_xcg0.out, Mach 0.3): CLA = 1.94/rad, from 2(k₂ − k₁) of 4.2.1.1
+    assert t.cn_alpha(0.3) == pytest.approx(1.94, rel=0.005)
     assert t.cp(0.3) == pytest.approx(0.139, abs=0.002)
 
 
@@ -148,9 +154,10 @@ def test_body_crossflow_is_second_order_at_small_alpha():
     a = np.radians([0.0, 0.1, 1.0])
     cn, xcp = body_normal_force(g, [0.3], a)
     assert cn[0, 0] == 0.0 and xcp[0, 0] == pytest.approx(0.139, abs=0.002)
-    # at 0.1° the slope is within 2 % of the potential value 2.0, and the excess grows like α
-    excess_01 = cn[0, 1] / a[1] - 2.0
-    excess_1 = cn[0, 2] / a[2] - 2.0
+    # at 0.1° the slope is within 2 % of the potential value 2(k₂ − k₁), and the excess grows like α
+    potential = 2.0 * apparent_mass_factor(g.length / g.diameter)
+    excess_01 = cn[0, 1] / a[1] - potential
+    excess_1 = cn[0, 2] / a[2] - potential
     assert 0.0 < excess_01 < 0.04
     assert excess_1 / excess_01 == pytest.approx(10.0, rel=0.02)
 
@@ -167,9 +174,11 @@ def test_fin_rcp_and_interference_of_test_rocket(tables):
 def test_conical_nose_slope_two_and_cp_two_thirds():
     nose = Nose("conical", 0.4, R)
     g = RocketGeometry(nose=nose, body_length=0.0)
-    cna, xcp = body_normal_force_slope(g)
+    cna, xcp = body_normal_force_slope(g, "barrowman")
     assert cna == pytest.approx(2.0, rel=1e-12)
     assert xcp == pytest.approx(2.0 / 3.0 * 0.4, rel=1e-4)
+    cna_d, xcp_d = body_normal_force_slope(g)
+    assert cna_d == pytest.approx(2.0 * apparent_mass_factor(4.0), rel=1e-12) and xcp_d == pytest.approx(xcp, rel=1e-12)
     props = nose_properties(nose)
     assert props["volume"] == pytest.approx(math.pi * R**2 * 0.4 / 3.0, rel=1e-5)
     assert props["planform_centroid"] == pytest.approx(2.0 / 3.0 * 0.4, rel=1e-4)
@@ -187,13 +196,47 @@ def test_tangent_ogive_cp_matches_closed_form_volume():
 def test_boat_tail_has_negative_slope_and_cp_inside_it():
     bt = Transition(station=1.5, length=0.1, fore_radius=R, aft_radius=0.035)
     g = RocketGeometry(nose=Nose("tangent_ogive", 0.3, R), body_length=1.2, transitions=(bt,))
-    comps = body_components(g)
+    comps = body_components(g, "barrowman")
     tail = comps[1]
     assert tail["cn_alpha"] == pytest.approx(2.0 * (0.035**2 - R**2) / R**2)
     assert tail["cn_alpha"] < 0.0
     assert bt.station < tail["xcp"] < bt.station + bt.length
-    cna, _ = body_normal_force_slope(g)
+    cna, _ = body_normal_force_slope(g, "barrowman")
     assert cna == pytest.approx(2.0 + tail["cn_alpha"])
+    # DATCOM 4.2.1.1: x₀ = 0.378 l + 0.527 x₁ = 0.378·1.6 + 0.527·1.5 = 1.395 m, ahead of the boat tail: no tail lift
+    assert potential_flow_end(g) == pytest.approx(0.378 * 1.6 + 0.527 * 1.5)
+    assert [c["name"] for c in body_components(g)] == ["nose"]
+
+
+def test_boat_tail_lifts_ahead_of_the_end_of_potential_flow():
+    # a long boat tail from 1.0 m to 1.6 m: x₀ = 0.378·1.6 + 0.527·1.0 = 1.1318 m, so 0.1318 m of it lifts
+    bt = Transition(station=1.0, length=0.6, fore_radius=R, aft_radius=0.02)
+    g = RocketGeometry(nose=Nose("tangent_ogive", 0.3, R), body_length=0.7, transitions=(bt,))
+    x0 = potential_flow_end(g)
+    assert x0 == pytest.approx(1.1318)
+    r0 = R + (0.02 - R) * (x0 - 1.0) / 0.6
+    k = apparent_mass_factor(g.length / g.diameter)
+    tail = body_components(g)[1]
+    assert tail["cn_alpha"] == pytest.approx(k * 2.0 * (r0**2 - R**2) / R**2, rel=1e-9)
+    assert 1.0 < tail["xcp"] < x0
+    # a flare keeps its whole slope
+    flare = Transition(station=1.0, length=0.2, fore_radius=R, aft_radius=0.07)
+    gf = RocketGeometry(nose=Nose("tangent_ogive", 0.3, R), body_length=0.7, transitions=(flare,))
+    kf = apparent_mass_factor(gf.length / gf.diameter)
+    assert body_components(gf)[1]["cn_alpha"] == pytest.approx(kf * 2.0 * (0.07**2 - R**2) / R**2, rel=1e-9)
+
+
+@pytest.mark.parametrize("fineness, k1, k2", [(2.0, 0.209, 0.702), (4.0, 0.082, 0.860), (6.0, 0.045, 0.918), (10.0, 0.021, 0.960)])
+def test_apparent_mass_factor_is_lambs_table(fineness, k1, k2):
+    # Lamb, Hydrodynamics §373, the table of k₁, k₂ for prolate spheroids (a/b = 2, 4, 6, 10)
+    assert apparent_mass_factor(fineness) == pytest.approx(k2 - k1, abs=2e-3)
+
+
+def test_apparent_mass_factor_limits():
+    assert apparent_mass_factor(1.0) == pytest.approx(0.0, abs=1e-3)  # a sphere: k₁ = k₂ = 1/2
+    assert apparent_mass_factor(200.0) == pytest.approx(1.0, abs=1e-3)
+    f = np.linspace(1.5, 40, 50)
+    assert np.all(np.diff([apparent_mass_factor(x) for x in f]) > 0)
 
 
 def _unswept(aspect):
@@ -271,7 +314,7 @@ def test_calisto_barrowman_components():
                 station=2.32756, body_radius=r, cant=math.radians(0.5))
     bt = Transition(station=2.472656, length=0.060, fore_radius=r, aft_radius=0.0435)
     g = RocketGeometry(nose=Nose("von_karman", 0.55829, r), body_length=2.472656 - 0.55829, transitions=(bt,), fin_sets=(fs,))
-    comps = body_components(g)
+    comps = body_components(g, "barrowman")
     assert comps[0]["cn_alpha"] == pytest.approx(2.0)
     assert comps[1]["cn_alpha"] == pytest.approx(-1.061, abs=1e-3)
     classic = 2.0 * float(fin_normal_force_slope(fs, 0.0, g.reference_area)) / interference_factor(fs) * (1.0 + fin_span_ratio(fs))
