@@ -12,6 +12,7 @@ no traceback and nothing written (tests/hostile_cases.py). The classes:
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 
@@ -347,7 +348,10 @@ def test_validate_warns_on_a_negative_static_margin(tmp_path):
     assert len(warnings) == 2 and all(w.startswith(f"warning: {path}:") and "unstable" in w for w in warnings)
     assert f":{key_lines(text)[('mass', 'wet', 'cg')]}: mass.wet.cg: static margin at Mach 0.3 is -" in warnings[0]
     stable = invoke(["validate", CALISTO], cwd=tmp_path)
-    assert stable.code == 0 and stable.stderr == "" and "3.39 cal" in stable.stdout
+    assert stable.code == 0 and stable.stderr == ""
+    # DATCOM's CP of Calisto at Mach 0.3 is 1.975 m (tests/data/datcom/rocket/calisto.out.xz); wet CG 1.4988 m
+    margin = float(re.search(r"static margin at Mach 0.3 (-?\d+\.\d+) cal", stable.stdout).group(1))
+    assert margin == pytest.approx((1.975 - 1.498798) / 0.127, abs=0.2)
 
 
 # ----------------------------------------------------------------------------- in a real process
