@@ -264,8 +264,8 @@ def render(cases: list[dict]) -> str:
         "  boat tail), NDRT has a static margin of −0.18 calibres at lift-off in RocketPy, whose",
         "  fin normal force uses Barrowman's interference factor 1 + r/(s + r). gncsim's estimator",
         "  uses the slender-body factor (1 + r/(s + r))² (fin lift plus its carry-over onto the",
-        "  body), which gives the three fins 38 % more normal force and moves the centre of",
-        "  pressure about 0.2 m aft: gncsim's margin at rail exit is "
+        "  body), which gives the three fins 38 % more normal force; with DATCOM's boat-tail rule",
+        "  (docs/aero.md) the centre of pressure lies about 0.3 m aft: gncsim's margin at rail exit is "
         f"{ndrt['static_margin_rail_exit_cal']:+.2f} calibres",
         "  (RocketPy −0.135). The flight is near vertical in both; gncsim's apogee and apogee time",
         f"  differ from RocketPy's by {_pct(_rel(*ndrt['rows']['apogee_m'][1:]))} and "

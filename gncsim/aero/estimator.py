@@ -127,7 +127,7 @@ def apparent_mass_factor(fineness: float) -> float:
 def potential_flow_end(geometry: RocketGeometry) -> float:
     """Station ``x₀`` aft of which the body's lift is no longer potential, m (DATCOM 4.2.1.1).
 
-    ``x₀ = 0.378 l + 0.527 x₁`` (DATCOM 4.2.1.1, eq. 4.2.1.1-a), with ``x₁`` the
+    ``x₀ = 0.378 l + 0.527 x₁`` (DATCOM section 4.2.1.1), with ``x₁`` the
     station where ``dS/dx`` is most negative (the largest radius of the steepest
     contracting transition; ``x₁ = l`` when the body never contracts). Aft of
     ``x₀`` the boundary layer thickens and separates on a contracting body, so the

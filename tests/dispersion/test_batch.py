@@ -105,4 +105,4 @@ def test_gravity_is_dispersible_by_short_name_or_path(calisto_study):
     assert np.all(np.diff(apogee) < 0)
     # near-ballistic coast: the apogee scales roughly as 1/g (a few percent for 2 % of g)
     assert apogee[0] / apogee[2] == pytest.approx(9.9 / 9.7, rel=0.01)
-    assert cols["apogee_m"][1] == pytest.approx(3303.4, abs=0.05)       # the nominal flight (README)
+    assert cols["apogee_m"][1] == pytest.approx(3305.48, rel=1e-3)      # the nominal flight: RocketPy 1.13 (FLIGHTS.md 1.6)
