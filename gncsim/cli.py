@@ -58,11 +58,11 @@ def fly(
         model = load_model(rocket)
     except GncsimInputError as exc:
         _fail_input(exc)
-    from .analysis.report import flight_table
     from .build import build_plant
     from .flight.simulation import simulate
 
-    result = simulate(build_plant(model))
+    # the summary comes from the events, not the log: keep the time history only when it is written
+    result = simulate(build_plant(model), log=not no_log or plots or kml)
     summary = result.summary()
     written = []
     if folder is not None:
@@ -96,6 +96,8 @@ def fly(
     if as_json:
         _print_json(summary)
     else:
+        from .analysis.report import flight_table
+
         typer.echo(flight_table(summary, model.rocket.name))
         for p in written:
             typer.echo(f"wrote {p}")

@@ -2,25 +2,38 @@
 
 * :mod:`gncsim.analysis.measured_log`: reading measured flight logs (altimeter
   CSVs) and the reference values a simulation is compared with.
+
+The names below are imported from their modules on first use, so that
+importing one module of the package (``gncsim.analysis.report`` for the
+flight table) does not load the others.
 """
 
-from gncsim.analysis.compare import ComparisonResult, compare_flight, comparison_table, plot_comparison
-from gncsim.analysis.measured_log import (
-    LOG_PRESETS,
-    MeasuredLog,
-    derived_references,
-    load_measured_log,
-    parse_column_mapping,
-)
+from importlib import import_module
 
-__all__ = [
-    "ComparisonResult",
-    "compare_flight",
-    "comparison_table",
-    "plot_comparison",
-    "LOG_PRESETS",
-    "MeasuredLog",
-    "derived_references",
-    "load_measured_log",
-    "parse_column_mapping",
-]
+#: Public name → the module that defines it.
+_EXPORTS = {
+    "ComparisonResult": "compare",
+    "compare_flight": "compare",
+    "comparison_table": "compare",
+    "plot_comparison": "compare",
+    "LOG_PRESETS": "measured_log",
+    "MeasuredLog": "measured_log",
+    "derived_references": "measured_log",
+    "load_measured_log": "measured_log",
+    "parse_column_mapping": "measured_log",
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -4,26 +4,37 @@
   profiles, resampled on the uniform grid of the compiled plant;
 * :mod:`gncsim.environment.weather`: profiles read from ERA5 NetCDF files and
   CSV soundings.
+
+The names below are imported from their modules on first use, so that a
+flight in the ISA does not load the weather readers.
 """
 
-from gncsim.environment.atmosphere import (
-    AtmosphereGrid,
-    AtmosphereProfile,
-    AtmosphereState,
-    IsaState,
-    isa,
-    isa_profile,
-)
-from gncsim.environment.weather import load_era5, load_sounding_csv, wind_components
+from importlib import import_module
 
-__all__ = [
-    "AtmosphereGrid",
-    "AtmosphereProfile",
-    "AtmosphereState",
-    "IsaState",
-    "isa",
-    "isa_profile",
-    "load_era5",
-    "load_sounding_csv",
-    "wind_components",
-]
+#: Public name → the module that defines it.
+_EXPORTS = {
+    "AtmosphereGrid": "atmosphere",
+    "AtmosphereProfile": "atmosphere",
+    "AtmosphereState": "atmosphere",
+    "IsaState": "atmosphere",
+    "isa": "atmosphere",
+    "isa_profile": "atmosphere",
+    "load_era5": "weather",
+    "load_sounding_csv": "weather",
+    "wind_components": "weather",
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
