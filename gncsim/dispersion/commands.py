@@ -43,7 +43,7 @@ def montecarlo_outputs(run, *, plots: bool = True) -> dict:
     dict
         The summary (as ``--json`` prints it).
     """
-    cols = {name: run.column(name) for name in run.table.column_names}
+    cols = run.columns()  # read column by column from results.parquet
     summary = summarize(cols, OUTCOME_KEYS)
     summary = {"n": summary.pop("n"), "n_failed": summary.pop("n_failed"), "n_planned": run.n, "seed": run.seed,
                "sampling": run.study.sampling, "interrupted": run.interrupted, "directory": str(run.directory),
@@ -185,7 +185,7 @@ def montecarlo_command(file: str | Path, n: int | None = None, *, seed: int | No
         progress = sys.stderr.isatty()
     run = run_montecarlo(study, n, seed=seed, out=out, workers=workers, dask=dask, resume=resume, progress=progress)
     err = console(stderr=True)
-    if run.table is None:
+    if run.n_done == 0:
         err.print("interrupted before any sample finished; nothing was saved")
         return 130
     summary = montecarlo_outputs(run, plots=plots)

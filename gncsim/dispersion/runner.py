@@ -62,6 +62,9 @@ CONNECT_TIMEOUT_S = 10.0
 class MonteCarloRun:
     """What :func:`run_montecarlo` returns.
 
+    The results stay on disk (``results.parquet``): :meth:`column` and :meth:`columns` read
+    one column at a time, so a 100 000-sample run is summarised without loading its table.
+
     Attributes
     ----------
     study : Study
@@ -71,8 +74,8 @@ class MonteCarloRun:
         The seed that reproduces every sample.
     directory : Path
         Run directory.
-    table : pyarrow.Table or None
-        Every finished sample (sorted by index).
+    n_done : int
+        Finished samples (rows of ``results.parquet``).
     interrupted : bool
         Whether the run stopped before all samples were done (Ctrl-C).
     n_computed : int
@@ -85,19 +88,34 @@ class MonteCarloRun:
     n: int
     seed: int
     directory: Path
-    table: object
+    n_done: int
     interrupted: bool
     n_computed: int
     elapsed_s: float
 
     @property
-    def n_done(self) -> int:
-        """Finished samples."""
-        return 0 if self.table is None else self.table.num_rows
+    def results_path(self) -> Path:
+        """``results.parquet``: every finished sample, sorted by index."""
+        return Path(self.directory) / "results.parquet"
+
+    @property
+    def table(self):
+        """The whole results table (pyarrow), or None before any sample finished; loads it all."""
+        if self.n_done == 0:
+            return None
+        import pyarrow.parquet as pq
+
+        return pq.read_table(self.results_path)
+
+    def columns(self):
+        """The results as a mapping name → numpy array, each column read when it is asked for."""
+        from .store import ParquetColumns
+
+        return ParquetColumns(self.results_path)
 
     def column(self, name: str) -> np.ndarray:
-        """One column of the results table as a numpy array."""
-        return self.table.column(name).to_numpy(zero_copy_only=False)
+        """One column of the results table as a numpy array (only that column is read)."""
+        return self.columns()[name]
 
 
 def default_workers() -> int:
@@ -438,8 +456,11 @@ def run_montecarlo(study, n: int | None = None, *, seed: int | None = None, out:
                 bar.update(job, advance=len(idx), rate=f"{rate:.1f}/s")
         except KeyboardInterrupt:
             interrupted = True
-    table = store.table()
-    if table is not None:
-        store.write_results(table)
-    return MonteCarloRun(study, n, seed, store.directory, table, interrupted or computed < len(todo), computed,
+    written = store.write_results()  # streamed from the parts, one chunk at a time
+    n_done = 0
+    if written is not None:
+        import pyarrow.parquet as pq
+
+        n_done = pq.read_metadata(written[0]).num_rows
+    return MonteCarloRun(study, n, seed, store.directory, n_done, interrupted or computed < len(todo), computed,
                          time.perf_counter() - t0)

@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 import os
 import re
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -36,12 +37,14 @@ from ..errors import GncsimInputError
 from ..outputs import check_output_folder
 from .options import MAX_SAMPLES, MAX_SEED
 
-__all__ = ["ResultStore", "columns_to_table"]
+__all__ = ["ResultStore", "ParquetColumns", "columns_to_table", "CHUNK_ROWS"]
 
 FORMAT = "gncsim-montecarlo-1"
 #: Largest manifest.json read (a real one is about 2 kB).
 MAX_MANIFEST_BYTES = 1_000_000
 _PART_NAME = re.compile(r"^part-(\d+)-\d+\.parquet$")
+#: Rows per chunk when the results are streamed from the part files (memory: rows × row width).
+CHUNK_ROWS = 8192
 
 
 def columns_to_table(columns: dict) -> pa.Table:
@@ -200,6 +203,55 @@ class ResultStore:
         table = table.take(pa.array(first))
         return table.sort_by("sample")
 
+    def _order(self) -> tuple[list[Path], np.ndarray, np.ndarray]:
+        """The part files and, for every kept sample in sample order, its part and row in that part.
+
+        Only the ``sample`` column is read. A sample found twice is kept where it is first found
+        (in part-file order), as :meth:`table` does.
+        """
+        files = self._part_files()
+        samples, parts, rows = [], [], []
+        for k, f in enumerate(files):
+            s = pq.read_table(f, columns=["sample"]).column("sample").to_numpy()
+            samples.append(s)
+            parts.append(np.full(s.size, k, dtype=np.int64))
+            rows.append(np.arange(s.size, dtype=np.int64))
+        if not files:
+            return files, np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+        _, first = np.unique(np.concatenate(samples), return_index=True)
+        return files, np.concatenate(parts)[first], np.concatenate(rows)[first]
+
+    def iter_results(self, columns=None, chunk_rows: int = CHUNK_ROWS):
+        """Yield the finished samples in sample order as tables of at most ``chunk_rows`` rows.
+
+        The same rows, columns and types as :meth:`table`, without holding every part at once:
+        memory is one chunk plus two integers per sample.
+
+        Parameters
+        ----------
+        columns : sequence of str, optional
+            Columns to read (default: all).
+        chunk_rows : int
+            Rows per yielded table.
+        """
+        files, part, row = self._order()
+        if not files:
+            return
+        schema = pa.unify_schemas([pq.read_schema(f) for f in files], promote_options="default")
+        if columns is not None:
+            schema = pa.schema([schema.field(c) for c in columns])
+        for start in range(0, part.size, chunk_rows):
+            p, r = part[start:start + chunk_rows], row[start:start + chunk_rows]
+            pieces, where = [], []
+            for k in np.unique(p):
+                sel = np.nonzero(p == k)[0]
+                t = _conform(pq.read_table(files[k], columns=[c for c in schema.names
+                                                              if c in pq.read_schema(files[k]).names]), schema)
+                pieces.append(t.take(pa.array(r[sel])))
+                where.append(sel)
+            chunk = pa.concat_tables(pieces)
+            yield chunk.take(pa.array(np.argsort(np.concatenate(where), kind="stable")))
+
     def completed(self) -> np.ndarray:
         """Indices of the finished samples."""
         files = self._part_files()
@@ -208,13 +260,34 @@ class ResultStore:
         return np.unique(np.concatenate([pq.read_table(f, columns=["sample"]).column("sample").to_numpy()
                                          for f in files]))
 
-    def write_results(self, table: pa.Table) -> tuple[Path, Path]:
-        """``results.parquet`` and ``results.csv``."""
+    def write_results(self, table: pa.Table | None = None, chunk_rows: int = CHUNK_ROWS) -> tuple[Path, Path] | None:
+        """``results.parquet`` and ``results.csv``: ``table``, or else every part streamed in sample order.
+
+        Streaming holds one chunk of ``chunk_rows`` rows at a time (:meth:`iter_results`).
+        Returns None when there is no finished sample (nothing is written).
+        """
         pq_path, csv_path = self.directory / "results.parquet", self.directory / "results.csv"
-        pq.write_table(table, pq_path.with_suffix(".tmp"))
-        os.replace(pq_path.with_suffix(".tmp"), pq_path)
-        pacsv.write_csv(table, csv_path.with_suffix(".csvtmp"))
-        os.replace(csv_path.with_suffix(".csvtmp"), csv_path)
+        pq_tmp, csv_tmp = pq_path.with_suffix(".tmp"), csv_path.with_suffix(".csvtmp")
+        if table is not None:
+            pq.write_table(table, pq_tmp)
+            pacsv.write_csv(table, csv_tmp)
+        else:
+            pq_writer = csv_writer = None
+            try:
+                for chunk in self.iter_results(chunk_rows=chunk_rows):
+                    if pq_writer is None:
+                        pq_writer = pq.ParquetWriter(pq_tmp, chunk.schema)
+                        csv_writer = pacsv.CSVWriter(csv_tmp, chunk.schema)
+                    pq_writer.write_table(chunk)
+                    csv_writer.write_table(chunk)
+            finally:
+                for w in (pq_writer, csv_writer):
+                    if w is not None:
+                        w.close()
+            if pq_writer is None:
+                return None
+        os.replace(pq_tmp, pq_path)
+        os.replace(csv_tmp, csv_path)
         return pq_path, csv_path
 
     def write_json(self, name: str, obj) -> Path:
@@ -222,6 +295,41 @@ class ResultStore:
         path = self.directory / name
         _atomic_write(path, json.dumps(obj, indent=2, default=_json_default).encode())
         return path
+
+
+def _conform(table: pa.Table, schema: pa.Schema) -> pa.Table:
+    """``table`` with the columns and types of ``schema`` (a column it lacks is all null)."""
+    arrays = [table.column(f.name).cast(f.type) if f.name in table.column_names else pa.nulls(table.num_rows, f.type)
+              for f in schema]
+    return pa.table(arrays, schema=schema)
+
+
+class ParquetColumns(Mapping):
+    """The columns of a Parquet file as a read-only mapping name → numpy array, read one at a time.
+
+    Each access reads that column only, so a summary that walks the outcomes one by one holds
+    one column at a time, not the whole table.
+
+    Parameters
+    ----------
+    path : Path
+        A Parquet file (``results.parquet``).
+    """
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self._names = list(pq.read_schema(self.path).names)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name not in self._names:
+            raise KeyError(name)
+        return pq.read_table(self.path, columns=[name]).column(name).to_numpy(zero_copy_only=False)
+
+    def __iter__(self):
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
 
 
 def _json_default(o):
