@@ -237,6 +237,7 @@ class ResultStore:
         files, part, row = self._order()
         if not files:
             return
+        part_names = [set(pq.read_schema(f).names) for f in files]
         schema = pa.unify_schemas([pq.read_schema(f) for f in files], promote_options="default")
         if columns is not None:
             schema = pa.schema([schema.field(c) for c in columns])
@@ -245,8 +246,8 @@ class ResultStore:
             pieces, where = [], []
             for k in np.unique(p):
                 sel = np.nonzero(p == k)[0]
-                t = _conform(pq.read_table(files[k], columns=[c for c in schema.names
-                                                              if c in pq.read_schema(files[k]).names]), schema)
+                t = _conform(pq.read_table(files[k], columns=[c for c in schema.names if c in part_names[k]]),
+                             schema)
                 pieces.append(t.take(pa.array(r[sel])))
                 where.append(sel)
             chunk = pa.concat_tables(pieces)
