@@ -34,8 +34,8 @@ __all__ = ["PlantTruth", "truth_sample", "specific_force_body"]
 # columns of the compiled output
 _POS, _VEL_I, _VEL_B, _QUAT, _OMEGA, _OMEGA_DOT, _ACC_I, _SF_B = 0, 3, 6, 9, 13, 16, 19, 22
 _MASS, _XCG, _XCG_RATE, _AGL, _P, _T, _RHO, _A = 25, 26, 27, 28, 29, 30, 31, 32
-_WIND, _AIRSPEED, _MACH, _QBAR, _ALPHA = 33, 36, 37, 38, 39
-_N_OUT = 40
+_WIND, _AIRSPEED, _MACH, _QBAR, _ALPHA, _THRUST = 33, 36, 37, 38, 39, 40
+_N_OUT = 41
 
 
 @dataclass(frozen=True)
@@ -75,6 +75,8 @@ class PlantTruth:
         Wind at the CG, ENU, m/s (eq. (8), eq. (9), eq. (10), eq. (11), eq. (12) and eq. (13)).
     airspeed, mach, dynamic_pressure, alpha : ndarray (N,)
         Air data: m/s, –, Pa, total angle of attack in rad (NaN under the parachute).
+    thrust : ndarray (N,) or None
+        Motor thrust along body +x, N (zero before ignition and after burnout); what a gimballed motor tilts.
     """
 
     t: float
@@ -101,6 +103,7 @@ class PlantTruth:
     mach: np.ndarray
     dynamic_pressure: np.ndarray
     alpha: np.ndarray
+    thrust: np.ndarray | None = None
 
 
 @njit(cache=True)
@@ -164,6 +167,7 @@ def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, ou
         r[_MACH] = vair / r[_A]
         r[_QBAR] = 0.5 * r[_RHO] * vair * vair
         r[_ALPHA] = math.nan if phase == L.DESCENT else math.atan2(math.sqrt(v * v + w * w), u)
+        r[_THRUST] = diag[D_THRUST] if phase == L.POWERED or phase == L.RAIL else 0.0
 
 
 def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: np.ndarray,
@@ -216,5 +220,5 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
         xcg_rate=out[:, _XCG_RATE].copy(), altitude_agl=out[:, _AGL].copy(), pressure=out[:, _P].copy(),
         temperature=out[:, _T].copy(), density=out[:, _RHO].copy(), speed_of_sound=out[:, _A].copy(),
         wind_enu=cols(_WIND, _WIND + 3), airspeed=out[:, _AIRSPEED].copy(), mach=out[:, _MACH].copy(),
-        dynamic_pressure=out[:, _QBAR].copy(), alpha=out[:, _ALPHA].copy(),
+        dynamic_pressure=out[:, _QBAR].copy(), alpha=out[:, _ALPHA].copy(), thrust=out[:, _THRUST].copy(),
     )

@@ -30,3 +30,10 @@ ACTUATORS = Registry("actuator type", BLOCK_SIGNATURE, _INTERFACE)
 NAVIGATION.register("truth", TruthNavigation)
 CONTROLLERS.register("fixed", FixedDeflection)
 ACTUATORS.register("ideal_fins", IdealFinActuator)
+
+from .actuators import FinServoActuator, ReactionControl, ReactionWheel, ThrustVectorControl  # noqa: E402
+
+ACTUATORS.register("fin_servos", FinServoActuator)
+ACTUATORS.register("tvc", ThrustVectorControl)
+ACTUATORS.register("reaction_wheel", ReactionWheel)
+ACTUATORS.register("rcs", ReactionControl)
