@@ -37,3 +37,10 @@ ACTUATORS.register("fin_servos", FinServoActuator)
 ACTUATORS.register("tvc", ThrustVectorControl)
 ACTUATORS.register("reaction_wheel", ReactionWheel)
 ACTUATORS.register("rcs", ReactionControl)
+
+from .controllers import LQRController, LTIController, PIDController, UserController  # noqa: E402
+
+CONTROLLERS.register("pid", PIDController)
+CONTROLLERS.register("lqr", LQRController)
+CONTROLLERS.register("lti", LTIController)
+CONTROLLERS.register("python", UserController)
