@@ -33,7 +33,7 @@ from .vehicle.parachute import Parachute
 __all__ = ["AERO_SOURCES", "ATMOSPHERE_MODELS", "build_geometry", "build_aero", "datcom_grid", "build_motor",
            "build_mass", "build_parachutes", "datcom_tables", "locate_error", "build_environment", "build_model",
            "build_plant", "load_model", "estimator_source", "datcom_source", "isa_model", "era5_model",
-           "sounding_model"]
+           "sounding_model", "build_control", "build_flight_software"]
 
 
 def build_geometry(cfg: RocketFile) -> RocketGeometry:
@@ -293,3 +293,132 @@ def load_model(path: str | Path) -> FlightModel:
 def build_plant(model: FlightModel, n: int = 1, seeds=None) -> Plant:
     """Pack ``model`` into a batch of ``n`` flights."""
     return Plant.from_model(model, n, seeds)
+
+
+# ---------------------------------------------------------------------------------------- flight software
+def _block_error(loaded: LoadedRocket, exc: Exception, cfg, *path) -> GncsimInputError:
+    """A block constructor's ValueError at the field it names (its first word), or at the section."""
+    message = str(exc)
+    first = re.match(r"[A-Za-z_]+", message)
+    fields = type(cfg).model_fields
+    if first and first.group(0) in fields:
+        return loaded.error(message, *path, first.group(0))
+    return loaded.error(message, *path)
+
+
+def _servo_params(cfg) -> dict:
+    return dict(order=cfg.order, time_constant=cfg.time_constant, natural_frequency=cfg.natural_frequency,
+                damping=cfg.damping,
+                rate_limit=math.inf if cfg.rate_limit_deg is None else math.radians(cfg.rate_limit_deg),
+                max_deflection=math.radians(cfg.max_deflection_deg), deadband=math.radians(cfg.deadband_deg),
+                backlash=math.radians(cfg.backlash_deg), resolution=math.radians(cfg.resolution_deg),
+                internal_rate_hz=cfg.internal_rate_hz)
+
+
+def _actuator(loaded: LoadedRocket, model: FlightModel, cfg, i: int):
+    from .gnc.actuators import FinServoActuator, ReactionControl, ReactionWheel, ThrustVectorControl
+
+    fin_sets = model.rocket.geometry.fin_sets
+    if cfg.type == "fin_servos":
+        if cfg.fin_set >= len(fin_sets):
+            raise loaded.error(f"fin set {cfg.fin_set} does not exist: the rocket has {len(fin_sets)} fin set(s)",
+                               "actuators", i, "fin_set")
+        fs = fin_sets[cfg.fin_set]
+        panels = list(range(fs.count)) if cfg.panels is None else list(cfg.panels)
+        for j, p in enumerate(panels):
+            if p >= fs.count:
+                raise loaded.error(f"panel {p} does not exist: fin set {cfg.fin_set} has {fs.count} panels "
+                                   f"(0 to {fs.count - 1})", "actuators", i, "panels", j)
+        if len(set(panels)) != len(panels):
+            raise loaded.error("a panel is listed twice", "actuators", i, "panels")
+        if cfg.mixer is not None and (len(cfg.mixer) != len(panels) or any(len(r) != 3 for r in cfg.mixer)):
+            shape = f"{len(cfg.mixer)}x{'/'.join(sorted({str(len(r)) for r in cfg.mixer}))}"
+            raise loaded.error(f"the mixer must be {len(panels)}x3 (one row [roll, pitch, yaw] per moving panel), "
+                               f"got {shape}", "actuators", i, "mixer")
+        offset = sum(f.count for f in fin_sets[:cfg.fin_set])
+        n_fins = sum(f.count for f in fin_sets)
+        return FinServoActuator(cfg.name, cfg.rate_hz, n_fins=n_fins, panels=[offset + p for p in panels],
+                                theta=[fs.angles[p] for p in panels], mixer=cfg.mixer,
+                                forward_of_cg=cfg.forward_of_cg, **_servo_params(cfg))
+    if cfg.type == "tvc":
+        station = cfg.nozzle_station if cfg.nozzle_station is not None else model.rocket.nozzle_station
+        return ThrustVectorControl(cfg.name, cfg.rate_hz, nozzle_station=station, **_servo_params(cfg))
+    if cfg.type == "reaction_wheel":
+        return ReactionWheel(cfg.name, cfg.rate_hz, axis=cfg.axis, inertia=cfg.inertia, max_torque=cfg.max_torque,
+                             max_speed=cfg.max_speed, time_constant=cfg.time_constant)
+    return ReactionControl(cfg.name, cfg.rate_hz, positions=[t.position for t in cfg.thrusters],
+                           directions=[t.direction for t in cfg.thrusters], thrust=[t.thrust for t in cfg.thrusters],
+                           min_on_time=cfg.min_on_time, valve_delay=cfg.valve_delay, isp=cfg.isp,
+                           threshold=cfg.threshold, cone_deg=cfg.cone_deg)
+
+
+def _controller(cfg):
+    from .gnc.controllers import LQRController, LTIController, PIDController, UserController
+
+    limit = math.inf if cfg.output_limit is None else cfg.output_limit
+    from .config.control import event_value
+
+    common = dict(enable=event_value(cfg.enable), disable=event_value(cfg.disable))
+    if cfg.type == "pid":
+        loops = [dict(axis=lp.axis, signal=lp.signal, kp=lp.kp, ki=lp.ki, kd=lp.kd, setpoint=lp.setpoint,
+                      output_limit=lp.output_limit if lp.output_limit is not None else limit,
+                      derivative_filter=lp.derivative_filter) for lp in cfg.loops]
+        return PIDController(cfg.name, cfg.rate_hz, loops=loops, **common)
+    if cfg.type == "lqr":
+        return LQRController(cfg.name, cfg.rate_hz, states=cfg.states, axes=cfg.axes, A=cfg.A, B=cfg.B, Q=cfg.Q,
+                             R=cfg.R, reference=cfg.reference, output_limit=limit, **common)
+    if cfg.type == "lti":
+        return LTIController(cfg.name, cfg.rate_hz, inputs_from=cfg.inputs_from, axes=cfg.axes, A=cfg.A, B=cfg.B,
+                             C=cfg.C, D=cfg.D, num=cfg.num, den=cfg.den, dt=cfg.dt, method=cfg.method,
+                             setpoint=cfg.setpoint, output_limit=limit, **common)
+    return UserController(cfg.name, cfg.rate_hz, python=cfg.python, params=dict(cfg.params), **common)
+
+
+def build_control(loaded: LoadedRocket, model: FlightModel) -> list:
+    """The ``controller:`` and ``actuators:`` blocks of a rocket file (raises :class:`GncsimInputError`).
+
+    The list concatenates with the sensor and navigation blocks into one
+    :class:`~gncsim.gnc.software.FlightSoftware`; a controller needs a
+    navigation estimate (:func:`build_flight_software` adds truth navigation
+    when the file has none).
+    """
+    c = loaded.config
+    blocks = []
+    if c.controller is not None:
+        try:
+            blocks.append(_controller(c.controller))
+        except (ValueError, RegistryError) as exc:
+            raise _block_error(loaded, exc, c.controller, "controller") from None
+    for i, a in enumerate(c.actuators):
+        try:
+            blocks.append(_actuator(loaded, model, a, i))
+        except ValueError as exc:
+            if isinstance(exc, GncsimInputError):
+                raise
+            raise _block_error(loaded, exc, a, "actuators", i) from None
+    names = [b.name for b in blocks]
+    for i, a in enumerate(c.actuators):
+        if names.count(a.name) > 1:
+            raise loaded.error(f"two flight-software blocks are named {a.name!r}", "actuators", i, "name")
+    if c.controller is not None and not c.actuators:
+        raise loaded.error("a controller needs an actuator: add an actuators: section", "controller")
+    if c.actuators and c.controller is None:
+        raise loaded.error("actuators need a controller: add a controller: section", "actuators")
+    return blocks
+
+
+def build_flight_software(loaded: LoadedRocket, model: FlightModel):
+    """The :class:`~gncsim.gnc.software.FlightSoftware` of a rocket file, or None when it has none."""
+    from .gnc.blocks import TruthNavigation
+    from .gnc.messages import NavEstimate
+    from .gnc.software import FlightSoftware, WiringError
+
+    blocks = build_control(loaded, model)
+    if not blocks:
+        return None
+    if not any(issubclass(m, NavEstimate) for b in blocks for m in b.outputs.values()):
+        blocks.append(TruthNavigation("navigation", max(b.rate_hz for b in blocks)))
+    try:
+        return FlightSoftware(blocks, record=False)
+    except WiringError as exc:
+        raise loaded.error(str(exc), "controller") from None

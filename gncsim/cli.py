@@ -51,18 +51,24 @@ def fly(
 
     out_dir = out if out is not None else Path("flights") / rocket.stem
     try:
-        from .build import load_model
+        from .build import build_flight_software, build_model
+        from .config.loader import load_rocket_file
         from .outputs import StagedFolder
 
         folder = StagedFolder(out_dir, "--out") if (not no_log or plots or kml) else None  # refused before flying
-        model = load_model(rocket)
+        loaded = load_rocket_file(rocket)
+        model = build_model(loaded)
+        software = build_flight_software(loaded, model)
     except GncsimInputError as exc:
         _fail_input(exc)
     from .analysis.report import flight_table
     from .build import build_plant
     from .flight.simulation import simulate
 
-    result = simulate(build_plant(model))
+    try:
+        result = simulate(build_plant(model), software)
+    except RuntimeError as exc:  # flight code that breaks its interface in flight: named, no traceback
+        _fail_input(loaded.error(str(exc), "controller" if loaded.config.controller is not None else "actuators"))
     summary = result.summary()
     written = []
     if folder is not None:

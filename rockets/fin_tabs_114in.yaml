@@ -24,6 +24,7 @@ fins:
     profile: rounded
     station: 2.565
     theta_deg: 0
+    cant_deg: 0.2                # build misalignment: the roll disturbance the tabs cancel
   - name: tabs
     count: 4
     root_chord: 0.051
@@ -77,3 +78,23 @@ environment:
 simulation:
   dt: 0.01
   dt_descent: 0.05
+
+# Roll control: the four tabs (fin set 1) on servos, a roll-rate PID from rail exit to apogee.
+# Commands are virtual deflections (rad); the mixer gives every tab the roll command.
+actuators:
+  - type: fin_servos
+    name: tabs
+    fin_set: 1
+    rate_hz: 400
+    time_constant: 0.01          # first-order servo, s
+    rate_limit_deg: 300
+    max_deflection_deg: 10
+    resolution_deg: 0.1
+controller:
+  type: pid
+  name: roll
+  rate_hz: 200
+  enable: rail_exit
+  disable: apogee
+  loops:
+    - {axis: roll, signal: roll_rate, kp: 0.03, ki: 0.3, output_limit: 0.1745}

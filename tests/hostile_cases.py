@@ -171,6 +171,7 @@ class NumberField:
     exclusive_minimum: float | None
     exclusive_maximum: float | None
     min_items: int = 1  # of its list, when the path ends in a list index
+    setup: tuple = ()  # (path, value) pairs the field needs around it: a union member's minimal valid form
 
     def accepts(self, v) -> bool:
         if isinstance(v, float) and not math.isfinite(v):
@@ -190,7 +191,7 @@ class NumberField:
     @property
     def reported_path(self) -> tuple:
         """Where the error is reported: a principal/tensor inertia at the inertia field, a list item at its index."""
-        if "inertia" in self.path:
+        if self.path[0] == "mass" and "inertia" in self.path:
             return self.path[: self.path.index("inertia") + 1]
         return self.path
 
@@ -216,7 +217,7 @@ def number_fields(model=None) -> list[NumberField]:
             s = defs[s["$ref"].split("/")[-1]]
         return s
 
-    def walk(s, path, min_items=1):
+    def walk(s, path, min_items=1, setup=()):
         s = resolve(s)
         for key in ("anyOf", "oneOf"):
             if key in s:
@@ -224,31 +225,48 @@ def number_fields(model=None) -> list[NumberField]:
                 if path and path[-1] == "inertia":
                     members = members[:1]  # the principal form; the tensor form is tested by hand
                 for m in members:
-                    walk(m, path, min_items)
+                    tag = resolve(m).get("properties", {}).get("type", {}).get("const")
+                    walk(m, path, min_items, setup + ((path, MINIMAL_MEMBERS[tag]),) if tag else setup)
                 return
         t = s.get("type")
         if t == "object":
             for name, sub in s.get("properties", {}).items():
-                walk(sub, path + (name,))
+                walk(sub, path + (name,), 1, setup)
             extra = s.get("additionalProperties")
             if isinstance(extra, dict) and extra:
-                walk(extra, path + ("wet_mass",))
+                walk(extra, path + ("wet_mass",), 1, setup)
         elif t == "array":
-            walk(s.get("items", {}), path + (0,), s.get("minItems", 1))
+            walk(s.get("items", {}), path + (0,), s.get("minItems", 1), setup)
         elif t in ("number", "integer") and path not in seen:
             seen.add(path)
             out.append(NumberField(path, t, s.get("minimum"), s.get("maximum"), s.get("exclusiveMinimum"),
-                                   s.get("exclusiveMaximum"), min_items))
+                                   s.get("exclusiveMaximum"), min_items, setup))
 
     walk(schema, ())
     return out
 
 
+#: A minimal valid form of each member of the actuator and controller unions (by their ``type``).
+MINIMAL_MEMBERS = {
+    "fin_servos": {"type": "fin_servos"},
+    "tvc": {"type": "tvc"},
+    "reaction_wheel": {"type": "reaction_wheel", "inertia": 1e-3, "max_torque": 0.1, "max_speed": 100.0},
+    "rcs": {"type": "rcs", "thrusters": [{"position": [1.0, 0.05, 0.0], "direction": [0, 0, 1], "thrust": 1.0}]},
+    "pid": {"type": "pid", "loops": [{"axis": "roll", "signal": "roll_rate"}]},
+    "lqr": {"type": "lqr", "states": ["roll_rate"], "axes": ["roll"], "A": [[-1.0]], "B": [[1.0]], "Q": [[1.0]],
+            "R": [[1.0]]},
+    "lti": {"type": "lti", "inputs_from": ["roll_rate"], "axes": ["roll"], "num": [1.0], "den": [1.0, 1.0]},
+    "python": {"type": "python", "python": "tests.gnc.controllers.flight_code:RollDamper"},
+}
+
+
 def rocket_with(field: NumberField, value) -> dict:
     """Calisto's data with ``value`` at ``field`` (and what the field needs around it)."""
     data = calisto_data()
+    for path, member in field.setup:
+        set_path(data, path, copy.deepcopy(member))
     min_items = {field.path[:-1]: field.min_items} if isinstance(field.path[-1], int) else None
-    if "inertia" in field.path:
+    if field.path[0] == "mass" and "inertia" in field.path:
         base = list(data["mass"][field.path[1]]["inertia"])
         base[field.path[-1]] = value
         data["mass"][field.path[1]]["inertia"] = base

@@ -18,6 +18,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Fiel
 from pydantic.json_schema import SkipJsonSchema
 from pydantic_core import PydanticCustomError
 
+from .control import CONTROL_TAGS, ActuatorConfig, ControllerConfig
 from .dispersions import DispersionsConfig
 
 __all__ = [
@@ -190,7 +191,7 @@ class AfterTrigger(_Strict):
     after: Annotated[float, Field(ge=0, le=3600)] = Field(description="Seconds after the previous parachute opened (or after apogee).")
 
 
-UNION_TAGS = ("apogee-trigger", "altitude-trigger", "after-trigger")
+UNION_TAGS = ("apogee-trigger", "altitude-trigger", "after-trigger") + CONTROL_TAGS
 """Names of the members of the trigger union (not field names; left out of error paths)."""
 
 
@@ -394,3 +395,6 @@ class RocketFile(_Strict):
     simulation: SimulationConfig = SimulationConfig()
     dispersions: DispersionsConfig | None = Field(
         None, description="Uncertain parameters for `gncsim montecarlo` (docs/montecarlo.md).")
+    actuators: list[ActuatorConfig] = Field(default_factory=list, max_length=8,
+                                            description="Actuated fins, TVC, reaction wheels, RCS (each at its own rate).")
+    controller: ControllerConfig | None = Field(None, description="The controller: pid, lqr, lti or python.")

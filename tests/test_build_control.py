@@ -1,0 +1,144 @@
+"""The actuators: and controller: sections: built into flight software, flown by `gncsim fly`, refused when wrong."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from gncsim.build import build_flight_software, build_model, build_plant
+from gncsim.config.loader import load_rocket_file
+from gncsim.dynamics import layout as L
+from gncsim.flight.simulation import simulate
+from tests.hostile_cases import DATA, ROCKETS, assert_refused, dump, invoke, key_lines, snapshot
+
+FIN_TABS = ROCKETS / "fin_tabs_114in.yaml"
+P = L.LOG_COLUMNS.index("p_radps")
+
+
+def _fin_tabs_data() -> dict:
+    data = yaml.safe_load(FIN_TABS.read_text())
+    data["motor"]["file"] = str(DATA / data["motor"]["file"].removeprefix("data/"))
+    return data
+
+
+def test_the_fin_tab_example_holds_the_roll_rate_below_5_deg_per_s_in_its_turbulent_wind():
+    loaded = load_rocket_file(FIN_TABS)
+    model = build_model(loaded)
+    assert loaded.config.environment.wind.turbulence.intensity > 0.0
+    software = build_flight_software(loaded, model)
+    assert [b.name for b in software.order] == ["navigation", "roll", "tabs"]
+    controlled = simulate(build_plant(model), software, t_end=25.0)
+    passive = simulate(build_plant(model), None, t_end=25.0)
+    rail_exit = controlled.summary()["rail_exit_time_s"]
+    apogee = controlled.summary()["apogee_time_s"]
+
+    def peak(result, start):
+        log = result.log[0, :result.log_rows[0]]
+        t = log[:, 0]
+        return np.degrees(np.abs(log[(t > start) & (t < apogee), P]).max())
+
+    assert peak(passive, rail_exit + 0.5) > 100.0           # the fins' 0.2° misalignment spins it up
+    assert peak(controlled, rail_exit + 0.5) < 5.0           # the tabs hold it, in the turbulent wind
+    assert abs(controlled.summary()["apogee_m"] - passive.summary()["apogee_m"]) < 0.05 * passive.summary()["apogee_m"]
+
+
+def test_fly_flies_the_closed_loop_and_writes_its_summary(tmp_path):
+    out = invoke(["fly", FIN_TABS, "--json", "--no-log"], cwd=tmp_path)
+    assert out.code == 0, out.stderr
+    import json
+    assert json.loads(out.stdout)["status"] == "ok"
+
+
+def _mutate(data, change):
+    data = copy.deepcopy(data)
+    change(data)
+    return data
+
+
+def _set(path, value):
+    def change(data):
+        node = data
+        for k in path[:-1]:
+            node = node[k]
+        node[path[-1]] = value
+    return change
+
+
+LQR = {"type": "lqr", "name": "roll", "states": ["roll_angle", "roll_rate"], "axes": ["roll"],
+       "A": [[0, 1], [0, -1]], "B": [[0], [10]], "Q": [[1, 0], [0, 1]], "R": [[1]]}
+LTI = {"type": "lti", "name": "roll", "inputs_from": ["roll_rate"], "axes": ["roll"], "num": [1.0],
+       "den": [1.0, 2000.0], "method": "euler"}
+
+BAD = {
+    "panel that does not exist": (_set(("actuators", 0, "panels"), [0, 4]), ("actuators", 0, "panels", 1),
+                                  "panel 4 does not exist"),
+    "fin set that does not exist": (_set(("actuators", 0, "fin_set"), 2), ("actuators", 0, "fin_set"),
+                                    "fin set 2 does not exist"),
+    "mixer of the wrong shape": (_set(("actuators", 0, "mixer"), [[1, 0, 0]] * 3), ("actuators", 0, "mixer"),
+                                 "mixer must be 4x3"),
+    "mixer row of the wrong length": (_set(("actuators", 0, "mixer"), [[1, 0]] * 4), ("actuators", 0, "mixer"),
+                                      "mixer must be 4x3"),
+    "gain matrix of the wrong size": (_set(("controller",), {**LQR, "B": [[0, 1], [10, 0]]}), ("controller", "B"),
+                                      "B must be 2x1"),
+    "LQR weight of the wrong size": (_set(("controller",), {**LQR, "Q": [[1]]}), ("controller", "Q"),
+                                     "Q must be 2x2"),
+    "unstable discretisation": (_set(("controller",), LTI), ("controller",), "unstable"),
+    "user class that cannot be imported": (
+        _set(("controller",), {"type": "python", "python": "no_such_team.flight:Roll"}), ("controller",),
+        "cannot import module 'no_such_team.flight'"),
+    "user class without command": (
+        _set(("controller",), {"type": "python", "python": "tests.gnc.controllers.flight_code:NoCommand"}),
+        ("controller",), "command"),
+    "negative time constant": (_set(("actuators", 0, "time_constant"), -0.01), ("actuators", 0, "time_constant"),
+                               "greater than or equal to 0"),
+    "negative deflection limit": (_set(("actuators", 0, "max_deflection_deg"), -5), ("actuators", 0,
+                                                                                    "max_deflection_deg"), "greater"),
+    "unknown actuator type": (_set(("actuators", 0, "type"), "air_brakes"), ("actuators", 0), "type"),
+    "controller without actuators": (_set(("actuators",), []), ("controller",), "needs an actuator"),
+    "bad window event": (_set(("controller", "enable"), "landing"), ("controller", "enable"), "got 'landing'"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+@pytest.mark.parametrize("command", ["fly"])
+def test_bad_control_input_exits_2_with_the_file_line_and_field(tmp_path, case, command):
+    change, where, words = BAD[case]
+    text = dump(_mutate(_fin_tabs_data(), change))
+    path = tmp_path / "rocket.yaml"
+    path.write_text(text)
+    work = tmp_path / "work"
+    work.mkdir()
+    before = snapshot(work)
+    out = invoke([command, path, "--json"], cwd=work)
+    field = "".join(f"[{p}]" if isinstance(p, int) else ("." if i else "") + p for i, p in enumerate(where))
+    msg = assert_refused(out, path, key_lines(text)[where], field, before=before, folder=work)
+    assert words in msg, msg
+
+
+def test_user_code_that_returns_the_wrong_shape_in_flight_exits_2_naming_the_class(tmp_path):
+    text = dump(_mutate(_fin_tabs_data(), _set(("controller",), {
+        "type": "python", "python": "tests.gnc.controllers.flight_code:WrongShape"})))
+    path = tmp_path / "rocket.yaml"
+    path.write_text(text)
+    out = invoke(["fly", path, "--no-log"], cwd=tmp_path)
+    msg = assert_refused(out, path, key_lines(text)[("controller",)], "controller")
+    assert "tests.gnc.controllers.flight_code:WrongShape.command returned shape (2,)" in msg
+
+
+def test_a_user_class_flies_the_loop_by_its_python_path(tmp_path):
+    text = dump(_mutate(_fin_tabs_data(), _set(("controller",), {
+        "type": "python", "python": "tests.gnc.controllers.flight_code:BatchRollDamper", "params": {"gain": 0.03},
+        "rate_hz": 200})))
+    path = tmp_path / "rocket.yaml"
+    path.write_text(text)
+    loaded = load_rocket_file(path)
+    model = build_model(loaded)
+    result = simulate(build_plant(model), build_flight_software(loaded, model), t_end=15.0)
+    log = result.log[0, :result.log_rows[0]]
+    t = log[:, 0]
+    # a pure rate damper leaves a steady roll rate of about 1/(1 + loop gain) of the passive one
+    assert np.degrees(np.abs(log[(t > 3.0) & (t < 15.0), P]).max()) < 30.0
