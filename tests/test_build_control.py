@@ -142,3 +142,27 @@ def test_a_user_class_flies_the_loop_by_its_python_path(tmp_path):
     t = log[:, 0]
     # a pure rate damper leaves a steady roll rate of about 1/(1 + loop gain) of the passive one
     assert np.degrees(np.abs(log[(t > 3.0) & (t < 15.0), P]).max()) < 30.0
+
+
+def _tilt_deg(result):
+    from gncsim.gnc.controllers.signals import measure
+
+    log = result.log[0, :result.log_rows[0]]
+    q0 = L.LOG_COLUMNS.index("q0")
+    state = np.zeros((log.shape[0], 14))
+    state[:, 6:10] = log[:, q0:q0 + 4]
+    s = measure(state, state[:1, 6:10])
+    return log[:, 0], np.degrees(np.hypot(s["pitch_angle"], s["yaw_angle"]))
+
+
+def test_the_tvc_example_holds_vertical_within_2_deg_during_the_burn():
+    loaded = load_rocket_file(ROCKETS / "tvc_model.yaml")
+    model = build_model(loaded)
+    controlled = simulate(build_plant(model), build_flight_software(loaded, model), t_end=3.5)
+    passive = simulate(build_plant(model), None, t_end=3.5)
+    burnout = controlled.summary()["burnout_time_s"]
+    assert burnout == pytest.approx(3.0, abs=1e-6)
+    t, tilt = _tilt_deg(controlled)
+    t0, tilt0 = _tilt_deg(passive)
+    assert tilt0[t0 < burnout].max() > 30.0          # finless: without the gimbal it tumbles
+    assert tilt[t < burnout].max() < 2.0

@@ -1,0 +1,29 @@
+# A finless model rocket that flies on thrust vector control: a two-axis gimballed motor and a
+# pitch/yaw attitude PID hold it vertical during the burn. Without the gimbal it is unstable
+# (no fins). The thrust curve is a hand-written flat F-class curve (data/tvc_demo_F30.csv).
+name: TVC model
+body: {diameter: 0.076, nose: {shape: ogive, length: 0.18}, tube_length: 0.62}
+mass:
+  wet: {mass: 1.25, cg: 0.46, inertia: [0.0012, 0.075, 0.075]}
+  dry: {mass: 1.15, cg: 0.44, inertia: [0.0011, 0.070, 0.070]}
+motor: {file: data/tvc_demo_F30.csv, nozzle_station: 0.80, propellant_mass: 0.10, propellant_station: 0.72}
+parachutes:
+  - {name: main, cd: 1.5, diameter: 0.6, trigger: apogee, delay: 0.5}
+environment:
+  site: {latitude: 32.94, longitude: -106.91, elevation: 1401}
+  rail: {length: 1.0, elevation_deg: 90}
+  atmosphere: {model: isa}
+  wind: {speed: 3.0, reference_height: 10.0, direction_deg: 0,
+         turbulence: {intensity: 0.1, correlation: 0.9, vertical_scale: 0.5, seed: 7}}
+simulation: {dt: 0.005, dt_descent: 0.05, max_time: 120}
+actuators:
+  - {type: tvc, name: gimbal, rate_hz: 200, time_constant: 0.02, rate_limit_deg: 200, max_deflection_deg: 8}
+controller:
+  type: pid
+  name: attitude
+  rate_hz: 100
+  enable: rail_exit
+  disable: burnout
+  loops:                         # gimbal angle (rad) from the tilt from vertical (rad) and its rate
+    - {axis: pitch, signal: pitch_angle, kp: 1.0, kd: 0.15, output_limit: 0.14}
+    - {axis: yaw, signal: yaw_angle, kp: 1.0, kd: 0.15, output_limit: 0.14}
