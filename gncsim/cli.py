@@ -70,6 +70,8 @@ def fly(
     except RuntimeError as exc:  # flight code that breaks its interface in flight: named, no traceback
         _fail_input(loaded.error(str(exc), "controller" if loaded.config.controller is not None else "actuators"))
     summary = result.summary()
+    if software is not None:  # control effort, peak deflection and rate, saturation time, per actuator
+        summary["actuators"] = {b.name: b.metrics(0) for b in software.blocks if hasattr(b, "metrics")}
     written = []
     if folder is not None:
         try:

@@ -50,7 +50,12 @@ def test_fly_flies_the_closed_loop_and_writes_its_summary(tmp_path):
     out = invoke(["fly", FIN_TABS, "--json", "--no-log"], cwd=tmp_path)
     assert out.code == 0, out.stderr
     import json
-    assert json.loads(out.stdout)["status"] == "ok"
+    summary = json.loads(out.stdout)
+    assert summary["status"] == "ok"
+    tabs = summary["actuators"]["tabs"]
+    # the tabs cancel a 0.2° misalignment of four larger fins: a deflection above it, inside the 10° limit
+    assert 0.2 < tabs["peak_deflection_deg"] < 10.0 and tabs["effort_deg_s"] > 0.0
+    assert 0.0 <= tabs["saturation_time_s"] < 1.0
 
 
 def _mutate(data, change):

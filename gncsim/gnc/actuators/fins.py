@@ -107,6 +107,10 @@ class FinServoActuator(Block):
         delta[:, self.panels] = out
         return {"deflections": FinDeflections(t, delta)}
 
+    def metrics(self, i: int = 0) -> dict:
+        """Control effort, peak deflection and rate, saturation time of flight ``i`` (``fly --json``)."""
+        return self.servo.metrics(i)
+
     @property
     def commanded(self) -> np.ndarray:
         """Commanded δ of each actuated panel, rad (after resolution, limit and deadband)."""

@@ -102,6 +102,10 @@ class ReactionControl(Block):
         self.propellant_used = np.zeros(self._n)
         self._t = 0.0
 
+    def metrics(self, i: int = 0) -> dict:
+        """Propellant used (kg) of flight ``i``; the mass model does not take it."""
+        return {"propellant_used_kg": float(self.propellant_used[i])}
+
     def step(self, t, inputs):
         """Account the last interval's propellant, update the valves, and push."""
         h = t - self._t

@@ -75,6 +75,8 @@ class ReactionWheel(Block):
         self._n = int(n)
         self.speed = np.zeros(self._n)       # Ω, inertial, rad/s
         self.torque = np.zeros(self._n)      # τ on the rotor, N·m (held)
+        self.effort = np.zeros(self._n)      # ∫|τ| dt, N·m·s
+        self.peak_speed = np.zeros(self._n)  # max |Ω|, rad/s
         self._t = 0.0
 
     @property
@@ -82,10 +84,17 @@ class ReactionWheel(Block):
         """Wheel angular momentum J Ω along its axis, N·m·s."""
         return self.inertia * self.speed
 
+    def metrics(self, i: int = 0) -> dict:
+        """Torque effort ∫|τ|dt (N·m·s), peak wheel speed (rad/s) and final momentum (N·m·s) of flight ``i``."""
+        return {"effort_nms": float(self.effort[i]), "peak_speed_radps": float(self.peak_speed[i]),
+                "momentum_nms": float(self.momentum[i])}
+
     def step(self, t, inputs):
         """Spin the wheel over the last interval with the held torque, then set the next torque."""
         h = t - self._t
         self.speed = self.speed + self.torque * h / self.inertia
+        self.effort += np.abs(self.torque) * h
+        self.peak_speed = np.maximum(self.peak_speed, np.abs(self.speed))
         self._t = t
         truth = inputs["truth"]
         cmd = axis_command(self, inputs["command"], self._n)

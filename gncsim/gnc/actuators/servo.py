@@ -85,12 +85,18 @@ class ServoBank:
         self.rate = np.zeros((n, k))
         self.output = np.zeros((n, k))       # output shaft, after the backlash
         self.command = np.zeros((n, k))      # held, after resolution, limit and deadband
+        self.saturated = np.zeros((n, k), dtype=bool)
+        self.peak_deflection = np.zeros(n)   # max |output| over the channels, rad
+        self.peak_rate = np.zeros(n)         # max |servo rate|, rad/s
+        self.saturation_time = np.zeros(n)   # time with some channel's command beyond the limit, s
+        self.effort = np.zeros(n)            # ∫ Σ |output| dt, rad·s
 
     def set_command(self, command: np.ndarray) -> None:
         """Latch a new command (rad), held until the next call."""
         c = np.asarray(command, dtype=float)
         if self.resolution > 0.0:
             c = np.round(c / self.resolution) * self.resolution
+        self.saturated = np.abs(c) > self.max_deflection
         c = np.clip(c, -self.max_deflection, self.max_deflection)
         if self.deadband > 0.0:
             c = np.where(np.abs(c - self.position) <= self.deadband, self.position, c)
@@ -100,6 +106,8 @@ class ServoBank:
         """Integrate every servo over ``h`` seconds with the held command; returns the output shaft angle."""
         h = float(h)
         if h > 0.0:
+            self.effort += h * np.abs(self.output).sum(axis=1)      # the output held over the interval
+            self.saturation_time += h * self.saturated.any(axis=1)
             if self.order == 1:
                 self._first_order(h)
             else:
@@ -112,7 +120,16 @@ class ServoBank:
             self.output = np.clip(self.output, self.position - half, self.position + half)
         else:
             self.output = self.position.copy()
+        if self.output.size:
+            self.peak_deflection = np.maximum(self.peak_deflection, np.abs(self.output).max(axis=1))
+            self.peak_rate = np.maximum(self.peak_rate, np.abs(self.rate).max(axis=1))
         return self.output
+
+    def metrics(self, i: int = 0) -> dict:
+        """Peak deflection (deg) and rate (deg/s), saturation time (s) and effort ∫Σ|δ|dt (deg·s) of flight ``i``."""
+        return {"peak_deflection_deg": math.degrees(self.peak_deflection[i]),
+                "peak_rate_dps": math.degrees(self.peak_rate[i]),
+                "saturation_time_s": float(self.saturation_time[i]), "effort_deg_s": math.degrees(self.effort[i])}
 
     # -------------------------------------------------------------- models
     def _first_order(self, h: float) -> None:

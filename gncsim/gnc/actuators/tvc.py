@@ -86,6 +86,10 @@ class ThrustVectorControl(Block):
         fm = gimbal_force_moment(thrust, angles[:, 0], angles[:, 1], self.nozzle_station - truth.xcg)
         return {"force_moment": BodyForceMoment(t, fm)}
 
+    def metrics(self, i: int = 0) -> dict:
+        """Control effort, peak deflection and rate, saturation time of flight ``i`` (``fly --json``)."""
+        return self.servo.metrics(i)
+
     @property
     def gimbal_angles(self) -> np.ndarray:
         """Actual pitch and yaw gimbal angles ``(N, 2)``, rad."""

@@ -115,3 +115,21 @@ def test_backlash_leaves_the_output_half_the_play_behind_after_a_reversal():
 def test_negative_or_missing_servo_parameters_are_refused(key, value):
     with pytest.raises(ValueError, match=key):
         ServoBank(**{key: value})
+
+
+def test_metrics_count_the_held_output_the_saturation_time_and_the_peaks():
+    bank = ServoBank(order=1, time_constant=1e-4, max_deflection=0.1)
+    bank.reset(1, 2)
+    bank.set_command(np.array([[0.5, 0.0]]))          # channel 0 beyond its limit for the whole second
+    for _ in range(100):
+        bank.advance(0.01)
+    m = bank.metrics(0)
+    assert m["saturation_time_s"] == pytest.approx(1.0, abs=1e-12)
+    assert m["peak_deflection_deg"] == pytest.approx(math.degrees(0.1), rel=1e-12)
+    # the plant holds each sample's output until the next: 99 intervals at 0.1 rad after the first at 0
+    assert m["effort_deg_s"] == pytest.approx(math.degrees(0.01 * 0.1 * 99), rel=1e-9)
+    slew = ServoBank(order=1, time_constant=0.01, rate_limit=5.0, max_deflection=0.2)
+    slew.reset(1, 1)
+    slew.set_command(np.array([[0.2]]))
+    slew.advance(0.005)
+    assert slew.metrics(0)["peak_rate_dps"] == pytest.approx(math.degrees(5.0), rel=1e-12)
