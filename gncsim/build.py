@@ -393,8 +393,6 @@ def build_control(loaded: LoadedRocket, model: FlightModel) -> list:
         try:
             blocks.append(_actuator(loaded, model, a, i))
         except ValueError as exc:
-            if isinstance(exc, GncsimInputError):
-                raise
             raise _block_error(loaded, exc, a, "actuators", i) from None
     names = [b.name for b in blocks]
     for i, a in enumerate(c.actuators):

@@ -1,0 +1,56 @@
+"""Speed of the closed loop: one flight of the control examples, ignition to landing, against the passive flight.
+
+Prints medians over repeated in-process runs (after warm-up) of
+``rockets/fin_tabs_114in.yaml`` (tab servos at 400 Hz, roll PID at 200 Hz, truth navigation) and
+``rockets/tvc_model.yaml`` (gimbal at 200 Hz, attitude PID at 100 Hz), each with and without its
+flight software, and the batch speed of 100 fin-tab flights flown together.
+
+Run: ``python benchmarks/control.py [--repeat N]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from gncsim.build import build_flight_software, build_model, build_plant  # noqa: E402
+from gncsim.config.loader import load_rocket_file  # noqa: E402
+from gncsim.flight.simulation import simulate  # noqa: E402
+
+
+def _median(fn, repeat):
+    fn()
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--repeat", type=int, default=5)
+    args = parser.parse_args(argv)
+    for name in ("fin_tabs_114in", "tvc_model"):
+        loaded = load_rocket_file(ROOT / "rockets" / f"{name}.yaml")
+        model = build_model(loaded)
+        closed = _median(lambda: simulate(build_plant(model), build_flight_software(loaded, model), log=False),
+                         args.repeat)
+        passive = _median(lambda: simulate(build_plant(model), None, log=False), args.repeat)
+        print(f"{name}: closed loop {closed * 1e3:.0f} ms, passive {passive * 1e3:.0f} ms "
+              f"(x{closed / passive:.1f})")
+    loaded = load_rocket_file(ROOT / "rockets" / "fin_tabs_114in.yaml")
+    model = build_model(loaded)
+    batch = _median(lambda: simulate(build_plant(model, 100), build_flight_software(loaded, model), log=False), 1)
+    print(f"fin_tabs_114in: 100 closed-loop flights in one batch {batch:.2f} s ({batch * 10:.1f} ms per flight)")
+
+
+if __name__ == "__main__":
+    main()
