@@ -51,19 +51,28 @@ def fly(
 
     out_dir = out if out is not None else Path("flights") / rocket.stem
     try:
-        from .build import load_flight
+        from .build import build_flight_software, build_model
+        from .config.loader import load_rocket_file
         from .outputs import StagedFolder
 
         folder = StagedFolder(out_dir, "--out") if (not no_log or plots or kml) else None  # refused before flying
-        model, software = load_flight(rocket)
+        loaded = load_rocket_file(rocket)
+        model = build_model(loaded)
+        software = build_flight_software(loaded, model)
     except GncsimInputError as exc:
         _fail_input(exc)
     from .build import build_plant
     from .flight.simulation import simulate
 
     # the summary comes from the events, not the log: keep the time history only when it is written
-    result = simulate(build_plant(model), software, log=not no_log or plots or kml)
+    try:
+        result = simulate(build_plant(model), software, log=not no_log or plots or kml)
+    except RuntimeError as exc:  # flight code that breaks its interface in flight: named, no traceback
+        section = "controller" if loaded.config.controller is not None else "sensors"
+        _fail_input(loaded.error(str(exc), section))
     summary = result.summary()
+    if software is not None:  # control effort, peak deflection and rate, saturation time, per actuator
+        summary["actuators"] = {b.name: b.metrics(0) for b in software.blocks if hasattr(b, "metrics")}
     written = []
     if folder is not None:
         try:

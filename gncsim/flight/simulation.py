@@ -6,7 +6,10 @@ in one compiled call. With it, the loop advances every flight to the next
 sample instant of any component, then runs the components that are due,
 vectorised over the batch: sensors, navigation, controller, actuators
 (paper Fig. 1, section VI.A). The plant's inputs (fin deflections and the
-actuator force and moment) are held between samples.
+actuator force and moment) are held between samples. When the flight software
+keeps no records, it stops once every flight of the batch is under its
+parachute (or down): the 3-DOF descent takes no input, and the rest of the
+flight is one compiled call.
 """
 
 from __future__ import annotations
@@ -96,6 +99,13 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
             running = run_to(t_next)
             t = t_next
             if running == 0 or t >= t_stop - 1e-12:
+                break
+            if not software.record and np.all(phases >= L.DESCENT):
+                # every flight is under its parachute or down: the 3-DOF descent takes no input, and nothing
+                # keeps the blocks' samples, so the flight software stops and the rest is one compiled call
+                deltas[:] = 0.0
+                actuator_fm[:] = 0.0
+                run_to(t_stop)
                 break
     return BatchResult(plant=plant, states=states, phases=phases, events=events,
                        log=logbuf, log_rows=log_n)
