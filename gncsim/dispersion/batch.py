@@ -66,6 +66,14 @@ def _nominal(study):
     return c["row"], c["key"]
 
 
+def _template(study) -> Plant:
+    """The nominal plant of one flight, built once per study (its per-flight arrays repeat for a batch)."""
+    c = study._cache
+    if "template" not in c:
+        c["template"] = Plant.from_model(study.model, 1)
+    return c["template"]
+
+
 def _prepare(study, values: np.ndarray, seeds: np.ndarray):
     """Plants and per-sample failure reasons for a batch.
 
@@ -111,12 +119,12 @@ def _prepare(study, values: np.ndarray, seeds: np.ndarray):
     for entries in groups.values():
         members = [i for i, _ in entries]
         models = [mdl for _, mdl in entries]
+        flight_seeds = [int(s) for s in seeds[members]]
         if all(mdl is study.model for mdl in models):
-            plant = Plant.from_model(study.model, len(members), [int(s) for s in seeds[members]])
+            plant = replace(_template(study), params=np.ascontiguousarray(rows[members]))
+            plant.draw_turbulence(flight_seeds)  # once, for the sampled rows
         else:
-            plant = Plant.from_models(models, [int(s) for s in seeds[members]])
-        plant = replace(plant, params=np.ascontiguousarray(rows[members]))
-        plant.draw_turbulence([int(s) for s in seeds[members]])
+            plant = Plant.from_models(models, flight_seeds, params=rows[members])
         plants.append((plant, members))
     return plants, reasons
 

@@ -180,7 +180,8 @@ class Plant:
         return plant
 
     @classmethod
-    def from_models(cls, models: list[FlightModel], seeds: list[int] | None = None) -> "Plant":
+    def from_models(cls, models: list[FlightModel], seeds: list[int] | None = None,
+                    params: np.ndarray | None = None) -> "Plant":
         """One flight per model, in one batch: the models may differ in geometry and aerodynamics.
 
         Each flight gets its model's parameter row, fin cant, turbulence draw
@@ -196,6 +197,9 @@ class Plant:
             layout (panels and roll positions) and the turbulence grid step.
         seeds : list of int, optional
             Turbulence seed of each flight (default: each model's own seed).
+        params : ndarray (N, N_PARAMS), optional
+            The flights' parameter rows (default: packed from each model), e.g. with sampled values applied;
+            the turbulence is drawn once, for these rows.
 
         Returns
         -------
@@ -237,7 +241,12 @@ class Plant:
             index[i] = set_of[key]
             cants.append(cant_i)
         n = len(models)
-        params = np.stack([pack_params(m) for m in models])
+        if params is None:
+            params = np.stack([pack_params(m) for m in models])
+        else:
+            params = np.ascontiguousarray(params, dtype=float)
+            if params.shape != (len(models), L.N_PARAMS):
+                raise ValueError(f"params must have shape ({len(models)}, {L.N_PARAMS}), got {params.shape}")
         plant = cls(first, params, _aero_stack(sets), T.FinLayout(fin_set, theta, np.array(cants, dtype=float).reshape(n, len(theta))),
                     T.MotorCurve(_f64(motor0.time), _f64(motor0.thrust)), env0,
                     T.Turbulence(np.zeros(2), np.zeros((n, 2, 3))), index, tuple(models))
