@@ -8,7 +8,7 @@ importing one module of the package (``gncsim.analysis.report`` for the
 flight table) does not load the others.
 """
 
-from importlib import import_module
+from ..lazy_exports import lazy_exports
 
 #: Public name → the module that defines it.
 _EXPORTS = {
@@ -26,14 +26,4 @@ _EXPORTS = {
 __all__ = list(_EXPORTS)
 
 
-def __getattr__(name):
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())

@@ -9,7 +9,7 @@ The names below are imported from their modules on first use, so that a
 flight in the ISA does not load the weather readers.
 """
 
-from importlib import import_module
+from ..lazy_exports import lazy_exports
 
 #: Public name → the module that defines it.
 _EXPORTS = {
@@ -27,14 +27,4 @@ _EXPORTS = {
 __all__ = list(_EXPORTS)
 
 
-def __getattr__(name):
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
