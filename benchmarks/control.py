@@ -11,9 +11,7 @@ Run: ``python benchmarks/control.py [--repeat N]``.
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -25,13 +23,11 @@ from gncsim.flight.simulation import simulate  # noqa: E402
 
 
 def _median(fn, repeat):
+    """Median wall time of ``fn`` after one warm-up call (``fly.median_time``)."""
+    from fly import median_time  # benchmarks/fly.py: this script's folder is on sys.path
+
     fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return median_time(fn, repeat)
 
 
 def main(argv=None):
