@@ -299,6 +299,58 @@ def datcom(
         _fail_input(exc)
 
 
+@app.command()
+def aero(
+    rocket: Path = typer.Argument(..., help="Rocket file (YAML)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder for aero.json and the plots (written with "
+                                                                  "--out or --plots; default aero-<rocket file name>)."),
+    as_json: bool = typer.Option(False, "--json", help="Print everything as one JSON object on stdout."),
+    plots: bool = typer.Option(False, "--plots", help="Write PNG plots: coefficients, drag build-up, static margin."),
+    datcom_file: Optional[Path] = typer.Option(None, "--datcom", help="A stored DATCOM output (for006) or gncsim "
+                                                                      "table file to compare with the estimator."),
+) -> None:
+    """CNα, CP, CA0 and the drag build-up against Mach (estimator and DATCOM), and the static margin along the flight."""
+    from .errors import GncsimInputError
+
+    try:
+        from .outputs import StagedFolder
+
+        folder = StagedFolder(out if out is not None else Path(f"aero-{rocket.stem}"), "--out") \
+            if (plots or out is not None) else None  # refused before flying
+        if datcom_file is not None and not datcom_file.is_file():
+            raise GncsimInputError("DATCOM file not found", file=datcom_file, field="--datcom")
+        from .analysis.aero_characteristics import aero_characteristics
+        from .build import build_flight_software, build_model
+        from .config.loader import load_rocket_file
+
+        loaded = load_rocket_file(rocket)
+        model = build_model(loaded)
+        ch = aero_characteristics(loaded, model, build_flight_software(loaded, model), datcom_file)
+        written = []
+        if folder is not None:
+            with folder as stage:
+                from .jsonsafe import dumps
+                from .provenance import file_record, write_provenance
+
+                (stage / "aero.json").write_text(dumps(ch.to_dict(), indent=2) + "\n")
+                written.append(stage / "aero.json")
+                write_provenance(stage, "aero", [file_record("rocket", rocket, keep_text=True)])
+                if plots:
+                    from .analysis.aero_characteristics import plot_aero
+
+                    written.extend(plot_aero(ch, stage))
+                written = [folder.final(p) for p in written]
+    except GncsimInputError as exc:
+        _fail_input(exc)
+    if as_json:
+        _print_json(ch.to_dict())
+    else:
+        from .analysis.aero_characteristics import aero_text
+
+        typer.echo(aero_text(ch))
+        for p in written:
+            typer.echo(f"wrote {p}")
+
 
 @app.command()
 def compare(

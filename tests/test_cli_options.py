@@ -69,9 +69,10 @@ def test_a_sweep_grid_larger_than_the_limit_is_refused(axes, tmp_path, monkeypat
 
 
 @pytest.mark.parametrize("args", [["fly", CALISTO, "--bogus"], ["fly"], ["montecarlo", MC, "--json", "extra"],
-                                  ["compare", BELLA], ["sweep", CALISTO], ["fly", CALISTO, "--out"]],
+                                  ["compare", BELLA], ["sweep", CALISTO], ["fly", CALISTO, "--out"],
+                                  ["aero"], ["aero", CALISTO, "--datcom"]],
                          ids=["unknown-option", "missing-file", "extra-argument", "missing-log", "missing-param",
-                              "option-without-value"])
+                              "option-without-value", "aero-missing-file", "aero-option-without-value"])
 def test_usage_errors_are_one_line(args, monkeypatch, capsys):
     block_work(monkeypatch)
     code, out, err = run_cli(args, capsys)

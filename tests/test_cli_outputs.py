@@ -31,6 +31,7 @@ COMMANDS = {
     "montecarlo-resume": (["montecarlo", str(MC), "--workers", "1"], ("--resume",), "folder"),
     "sweep": (["sweep", str(CALISTO), "--param", "wind_speed=0:2:2", "--workers", "1"], ("--out", "-o"), "folder"),
     "datcom": (["datcom", str(CALISTO)], ("-o", "--output"), "file"),
+    "aero": (["aero", str(CALISTO), "--plots"], ("--out", "-o"), "folder"),
 }
 CASES = [(cmd, opt, kind) for cmd, (_, opts, what) in COMMANDS.items() for opt in opts
          for kind in (FOLDER_KINDS if what == "folder" else FILE_KINDS)]
@@ -69,13 +70,13 @@ def test_unwritable_output_is_refused_before_any_work(command, option, kind, tmp
     assert snapshot(*watched) == before
 
 
-@pytest.mark.parametrize("command", ["fly", "compare", "montecarlo", "sweep"])
+@pytest.mark.parametrize("command", ["fly", "compare", "montecarlo", "sweep", "aero"])
 def test_the_default_output_in_an_unwritable_working_directory_is_refused(command, tmp_path, monkeypatch, capsys,
                                                                           no_work):
     """With no output option, the default folder (flights/..., montecarlo-..., sweep-...) is checked the same."""
     args = COMMANDS[command][0]
     default = {"fly": Path("flights"), "compare": Path("flights"), "montecarlo": Path("montecarlo-calisto_montecarlo"),
-               "sweep": Path("sweep-calisto")}[command]
+               "sweep": Path("sweep-calisto"), "aero": Path("aero-calisto")}[command]
     monkeypatch.chdir(tmp_path)
     default.write_text("a file where the default output folder goes")
     before = snapshot(tmp_path)
