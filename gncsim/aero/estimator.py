@@ -41,6 +41,8 @@ __all__ = [
     "crossflow_factor",
     "crossflow_drag_coefficient",
     "body_normal_force",
+    "effective_body_areas",
+    "body_pitch_damping",
     "fin_span_ratio",
     "FIN_BODY_INTERFERENCE",
     "interference_factor",
@@ -284,6 +286,85 @@ def body_normal_force(geometry: RocketGeometry, mach, alpha, method: str = "datc
     return cn, xcp
 
 
+def effective_body_areas(geometry: RocketGeometry, x, method: str = "datcom") -> np.ndarray:
+    """Cross-section areas of the body whose potential lift :func:`body_components` counts, at stations ``x``, m².
+
+    ``method="barrowman"``: the body itself, ``π r(x)²``. ``method="datcom"``: the body with the
+    contraction of every boat tail aft of :func:`potential_flow_end` removed (the area is held at its
+    value there down the rest of that transition, and every area aft of it is raised by what the
+    boat tail lost), so that every later change of area, and with it the slender-body lift
+    ``2 ΔA/A_ref`` of each component, is that of :func:`body_components` before the apparent-mass
+    factor: the body without the boat-tail lift that DATCOM 4.2.1.1 drops.
+    """
+    x = np.asarray(x, dtype=float)
+    area = math.pi * np.asarray(geometry.radii_at(x), dtype=float) ** 2
+    if method == "barrowman":
+        return area
+    if method not in BODY_METHODS:
+        raise ValueError(f"unknown body method {method!r}; expected one of {', '.join(BODY_METHODS)}")
+    x0 = potential_flow_end(geometry)
+    lifted = np.zeros_like(area)
+    for t in geometry.transitions:
+        if t.aft_radius < t.fore_radius and t.length > 0:
+            end = t.station + t.length
+            cut = min(max(x0, t.station), end)
+            r_cut = t.fore_radius + (t.aft_radius - t.fore_radius) * (cut - t.station) / t.length
+            inside = (x > cut) & (x <= end)
+            lifted = lifted + np.where(inside, math.pi * r_cut**2 - area, 0.0)
+            lifted = lifted + np.where(x > end, math.pi * (r_cut**2 - t.aft_radius**2), 0.0)
+    return area + lifted
+
+
+def body_pitch_damping(geometry: RocketGeometry, moment_reference: float | None = None, method: str = "datcom",
+                       n: int = 4000) -> float:
+    """The body's pitch-damping derivative ``C_mq = ∂Cm/∂(q d/2V)`` about ``moment_reference``, per rad.
+
+    Slender-body (Munk) crossflow theory: a body pitching at rate q about ``x_m`` meets the air
+    at the local angle ``α + q (x − x_m)/V``; the crossflow momentum of each section,
+    ``ρ A(x) w(x)``, gives the normal force per unit length ``ρ V d[A(x) w(x)]/dx`` (the law of
+    the static slope :func:`body_components`). Its moment about ``x_m``, integrated by parts, is
+
+    ``C_mq = −(4 k/(A_ref d²)) [A(l) (l − x_m)² − V (x_V − x_m)]``
+
+    with ``A(l)`` the base area, ``V`` the volume and ``x_V`` the centroid of the volume of the
+    lifting profile of :func:`effective_body_areas` (for ``method="datcom"`` no boat-tail lift aft
+    of the end of potential flow), and ``k`` the apparent-mass factor of the static slope (1 for
+    ``"barrowman"``). It is independent of Mach number, like the static slope. A body that closes
+    to a point has no potential damping about its centroid of volume; a flat base far aft of the
+    CG damps most. The viscous crossflow (:func:`body_normal_force`) is second order in the
+    crossflow and adds nothing at α → 0.
+
+    Parameters
+    ----------
+    geometry : RocketGeometry
+        The rocket.
+    moment_reference : float, optional
+        Station of the pitch axis (the CG), m from the nose tip. Default: ``x_V``, where the
+        volume term vanishes and ``C_mq`` is nearly stationary in the axis (its derivative there is
+        ``(4k/(A_ref d²)) (2 A(l) (l − x_V) − V)``): within 3 % of the value about the dry or wet CG on
+        the rockets of ``rockets/`` (Bella Lui's wet CG, 0.30 m aft of it: 5.5 %).
+    method : {"datcom", "barrowman"}
+        The body method of :func:`body_components`.
+    n : int
+        Number of integration intervals.
+
+    Returns
+    -------
+    float
+        ``C_mq`` on the reference area and the body diameter; negative when it damps.
+    """
+    length, d, a_ref = geometry.length, geometry.diameter, geometry.reference_area
+    x = np.linspace(0.0, length, n + 1)
+    area = effective_body_areas(geometry, x, method)
+    dx = np.diff(x)
+    mid_area = 0.5 * (area[1:] + area[:-1])
+    volume = float(np.sum(mid_area * dx))
+    moment = float(np.sum(0.5 * (area[1:] * x[1:] + area[:-1] * x[:-1]) * dx))
+    k = apparent_mass_factor(length / d) if method == "datcom" else 1.0
+    xm = moment / volume if moment_reference is None else float(moment_reference)
+    return -4.0 * k / (a_ref * d * d) * (float(area[-1]) * (length - xm) ** 2 - (moment - volume * xm))
+
+
 # ------------------------------------------------------------------------ fins
 def fin_span_ratio(finset: FinSet) -> float:
     """τ = r/(s + r): body radius over the semi-span measured from the axis."""
@@ -495,7 +576,10 @@ def estimate_tables(
     AeroTables
         ``body_cn``/``body_xcp`` from :func:`body_normal_force`; ``fin_cn`` of
         one panel ``CNα,panel(M) sin α`` (no stall model) with
-        :func:`fin_normal_force_slope`; ``fin_xcp`` from :func:`fin_cp`;
+        :func:`fin_normal_force_slope`; ``fin_xcp`` from :func:`fin_cp`; ``body_cmq`` from
+        :func:`body_pitch_damping` about the centroid of the body's volume (a station of the
+        geometry alone, so a dispersed CG leaves the tables shared; the flight applies it about
+        the CG, and near the centroid it hardly depends on the axis);
         ``ca_power_off/on`` the zero-lift build-up times
         :func:`~gncsim.aero.drag_buildup.axial_alpha_factor`. ``source`` is
         ``"estimator"``; ``notes`` holds the component build-up.
@@ -557,7 +641,7 @@ def estimate_tables(
         reference_area=a_ref,
         reference_length=geometry.diameter if reference_length is None else float(reference_length),
         fin_counts=tuple(fs.count for fs in geometry.fin_sets),
-        body_cmq=None,
+        body_cmq=np.full(len(M), body_pitch_damping(geometry, None, body_method)),
         source="estimator",
         notes=notes,
     )
