@@ -2,7 +2,7 @@
 
 DATCOM's numbers are read from its printed output in tests/data/datcom/rocket/: rocket_4fin_st.out
 (the test rocket, whole rocket, STMACH 0.95 / TSMACH 1.05) and calisto.out.xz (the deck gncsim writes for
-rockets/calisto.yaml). CNα is CLA + CD at α = 0 (FORMAT.md §4.4); the CP is gncsim's one DATCOM CP,
+rockets/calisto.yaml); the supersonic CNα table covers every valid real output (:data:`VALID_OUTPUTS`). CNα is CLA + CD at α = 0 (FORMAT.md §4.4); the CP is gncsim's one DATCOM CP,
 XCG − XCP·CBARR at the first α > 0 (:func:`gncsim.aero.datcom.printed_cp`, the CP that ``gncsim datcom
 --run`` prints and flights use); CA0 is CA at α = 0; all at sea level.
 
@@ -63,6 +63,42 @@ def comparison_table(est, rows: dict, caliber: float) -> str:
     return "\n".join(lines)
 
 
+#: The valid real DATCOM outputs of tests/data/datcom/rocket/ (the *_r0 runs come from defective decks,
+#: tests/data/datcom/SOURCES.md): stem -> (label, rocket file or None for the test rocket).
+VALID_OUTPUTS = {
+    "calisto": ("Calisto", ROOT / "rockets" / "calisto.yaml"),
+    "calisto_notail": ("Calisto, no boat tail", DATA / "calisto_notail.yaml"),
+    "calisto_long_boattail": ("Calisto, 0.30 m boat tail", DATA / "calisto_long_boattail.yaml"),
+    "rocket_4fin_st": ("test rocket", None),
+}
+#: Supersonic Mach numbers of the CNα difference table.
+SUPERSONIC = (1.05, 1.1, 1.2, 1.5, 2.0, 2.5, 3.0)
+
+
+def output_text(stem: str) -> str:
+    """The text of a real DATCOM output of tests/data/datcom/rocket/ (stored xz-compressed when large)."""
+    plain = DATA / f"{stem}.out"
+    if plain.is_file():
+        return plain.read_text()
+    with lzma.open(DATA / f"{stem}.out.xz", "rt") as fh:
+        return fh.read()
+
+
+def supersonic_table() -> str:
+    """The estimator's CNα against DATCOM's above Mach 1 on every valid real output (Markdown)."""
+    from gncsim.aero.estimator import estimate_tables
+    from gncsim.build import build_geometry
+    from gncsim.config.loader import load_rocket_file
+
+    lines = ["| Mach | " + " | ".join(f"{m:.2f}" for m in SUPERSONIC) + " |", "|---" * (len(SUPERSONIC) + 1) + "|"]
+    for stem, (label, path) in VALID_OUTPUTS.items():
+        g = test_rocket() if path is None else build_geometry(load_rocket_file(path).config)
+        est, rows = estimate_tables(g), datcom_rows(output_text(stem))
+        cells = [f"{100 * (est.cn_alpha(m) / rows[m]['cna'] - 1):+.1f} %" if m in rows else "" for m in SUPERSONIC]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def _replace(text: str, name: str, table: str) -> str:
     start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
     return text[: text.index(start) + len(start)] + "\n" + table + "\n" + text[text.index(end):]
@@ -81,9 +117,11 @@ def main() -> None:
     with lzma.open(DATA / "calisto.out.xz", "rt") as fh:
         calisto_rows = datcom_rows(fh.read())
     calisto = comparison_table(estimate_tables(calisto_geometry), calisto_rows, calisto_geometry.diameter)
-    print("test rocket\n" + test + "\n\nCalisto\n" + calisto)
+    supersonic = supersonic_table()
+    print("test rocket\n" + test + "\n\nCalisto\n" + calisto + "\n\nsupersonic CNα, estimator − DATCOM\n" + supersonic)
     if args.write:
         text = _replace(_replace(DOC.read_text(), "table", test), "calisto", calisto)
+        text = _replace(text, "supersonic", supersonic)
         DOC.write_text(text)
         print(f"wrote {DOC}")
 

@@ -56,8 +56,12 @@ __all__ = [
 ]
 
 #: Mach band (start, end) over which the subsonic and supersonic fin methods
-#: are joined by a cubic Hermite polynomial (values and slopes match at both ends).
-TRANSONIC_BAND = (0.9, 1.3)
+#: are joined by a cubic Hermite polynomial (values and slopes match at both ends):
+#: OpenRocket's band for the fin normal force (Niskanen; the fin slope is
+#: interpolated between Mach 0.9 and 1.5). Against the real DATCOM outputs it
+#: lowers the estimator's overshoot at Mach 1.1–1.2 from 6–24 % to 0.5–16 %
+#: (docs/aero.md).
+TRANSONIC_BAND = (0.9, 1.5)
 
 
 # ----------------------------------------------------------------------- grids
@@ -461,7 +465,7 @@ def fin_normal_force_slope(finset: FinSet, mach, reference_area: float, *, inter
     * Subsonic (M ≤ 0.9): Diederich's semi-empirical lift-curve slope of the
       two-panel wing (DATCOM 4.1.3.2, the formula of Barrowman and Niskanen eq. (3.33))
       ``2πA/(2 + √(4 + A²(β² + tan² Λ_c/2)))`` with Prandtl–Glauert β = √(1 − M²).
-    * Supersonic (M ≥ 1.3): Ackeret's ``4/β`` with the tip-loss factor
+    * Supersonic (M ≥ 1.5): Ackeret's ``4/β`` with the tip-loss factor
       ``1 − 1/(2βA)``, β = √(M² − 1); below βA = 1 (where that factor stops
       being meaningful) a quadratic joins it to Jones' slender-wing value πA/2.
     * In between (:data:`TRANSONIC_BAND`): a cubic Hermite polynomial matching
@@ -505,7 +509,7 @@ def fin_cp_fraction(finset: FinSet, mach):
     """Chordwise CP of a fin as a fraction of its mean aerodynamic chord.
 
     * Subsonic (M ≤ 0.9): the quarter chord (Barrowman).
-    * Supersonic (M ≥ 1.3): Fleeman's linear-theory fit
+    * Supersonic (M ≥ 1.5): Fleeman's linear-theory fit
       ``(βA − 0.67)/(2βA − 1)`` (Fleeman, *Tactical Missile Design*, p. 33; as
       given by Niskanen eq. (3.31)), clamped to 0.25…0.5 (it tends to the
       Ackeret mid-chord at high βA; below βA = 1 it is replaced by a linear

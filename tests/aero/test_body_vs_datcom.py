@@ -64,3 +64,31 @@ def test_barrowman_method_keeps_the_boat_tail_lift(bench):
     barrowman = estimate_tables(g, mach=np.array([0.2, 0.3, 0.4]), fin_body_interference="barrowman")
     # RocketPy's Barrowman boat tail: −1.061/rad; the fins lose the carry-over
     assert est.cn_alpha(0.3) - barrowman.cn_alpha(0.3) > 1.0 + 1.5
+
+
+@pytest.mark.parametrize("stem", ["calisto", "calisto_notail"])
+def test_low_supersonic_cn_alpha_within_5_percent(bench, stem):
+    """OpenRocket's transonic band (0.9–1.5) for the fin slope: Mach 1.1–1.2 within 5 % (it was +6 to +12 %)."""
+    _, est, rows = _case(bench, stem)
+    for m in (1.1, 1.2):
+        assert est.cn_alpha(m) == pytest.approx(rows[m]["cna"], rel=0.05), m
+
+
+#: stem -> largest |estimator/DATCOM − 1| of CNα at Mach 1.1–3 measured today (docs/aero.md, "supersonic"):
+#: a regression guard, not the goal of 5 % (which the body's supersonic lift, missing, keeps out of reach).
+SUPERSONIC_BOUND = {"calisto": 0.12, "calisto_notail": 0.10, "calisto_long_boattail": 0.20, "rocket_4fin_st": 0.085}
+
+
+@pytest.mark.parametrize("stem", VALID)
+def test_supersonic_cn_alpha_bounds(bench, stem):
+    _, est, rows = _case(bench, stem)
+    supersonic = {m: d for m, d in rows.items() if 1.1 <= m <= 3.0}
+    assert len(supersonic) >= 3
+    worst = max(abs(est.cn_alpha(m) / d["cna"] - 1.0) for m, d in supersonic.items())
+    assert worst <= SUPERSONIC_BOUND[stem]
+
+
+def test_docs_supersonic_table_is_the_benchmark_output(bench):
+    text = (ROOT / "docs" / "aero.md").read_text()
+    start, end = "<!-- supersonic:start -->\n", "\n<!-- supersonic:end -->"
+    assert text[text.index(start) + len(start):text.index(end)] == bench.supersonic_table()
