@@ -27,7 +27,7 @@ from gncsim.flight.simulation import simulate
 from gncsim.openrocket.comparison import compare_with_openrocket
 from gncsim.openrocket.mapping import import_design
 
-__all__ = ["DESIGNS", "fly_imported", "barrowman_cp", "main"]
+__all__ = ["DESIGNS", "fly_imported", "barrowman_cp", "barrowman_method_cp", "main"]
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data" / "openrocket"
@@ -63,6 +63,15 @@ def barrowman_cp(model, mach: float) -> float:
     return moment / total
 
 
+def barrowman_method_cp(model, mach: float) -> float:
+    """The estimator's CP with ``aero.fin_body_interference: barrowman``: 1 + τ and Barrowman's body, as OpenRocket."""
+    from gncsim.aero.estimator import estimate_tables
+
+    tables = estimate_tables(model.rocket.geometry, mach=np.array([0.01, mach, mach + 0.05]),
+                             fin_body_interference="barrowman")
+    return tables.cp(mach)
+
+
 def _row(q):
     rel = f"{100 * q.relative:+.1f} %" if q.unit != "cal" and np.isfinite(q.relative) else ""
     return f"| {q.name} | {q.gncsim:.4g} | {q.openrocket:.4g} | {q.difference:+.3g} {q.unit} {rel} |"
@@ -96,7 +105,8 @@ def main() -> None:
             tau = fin_span_ratio(fs)
             print(f"tau = {tau:.3f}: (1+tau)^2 = {(1 + tau) ** 2:.3f}, 1+tau = {1 + tau:.3f}")
             print(f"CP at burnout Mach: estimator {model.rocket.aero.cp(mach_b):.4f} m, with 1+tau "
-                  f"{barrowman_cp(model, mach_b):.4f} m, OpenRocket {cmp.quantity('CP at burnout').openrocket:.4f} m")
+                  f"{barrowman_cp(model, mach_b):.4f} m, with fin_body_interference: barrowman "
+                  f"{barrowman_method_cp(model, mach_b):.4f} m, OpenRocket {cmp.quantity('CP at burnout').openrocket:.4f} m")
             coast = (c["Time"] > t_b) & (c["Time"] < sim.time_to_optimum) & (np.abs(c["Mach number"] - 0.3) < 0.01)
             if coast.any():
                 br = drag_breakdown(model.rocket.geometry, np.array([0.3]),
