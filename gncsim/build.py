@@ -62,6 +62,8 @@ def build_geometry(cfg: RocketFile) -> RocketGeometry:
     extra = {"fin_profile": cfg.fins[0].profile} if cfg.fins else {}
     if len(profiles) > 1:
         extra["fin_profile"] = "rounded"
+    if cfg.motor.nozzle_diameter is not None:  # the base area the exhaust fills (power-on base drag)
+        extra["exhaust_radius"] = 0.5 * cfg.motor.nozzle_diameter
     return RocketGeometry(nose, b.tube_length, transitions, tuple(fin_sets), b.surface_roughness, extra)
 
 
@@ -326,6 +328,9 @@ def build_model(loaded: LoadedRocket, cache: dict | None = None) -> FlightModel:
     """
     c = loaded.config
     geometry = build_geometry(c)
+    if c.motor.nozzle_diameter is not None and c.motor.nozzle_diameter > 2.0 * geometry.aft_radius * (1 + 1e-9):
+        raise loaded.error(f"the nozzle exit ({c.motor.nozzle_diameter:g} m) is wider than the body's aft diameter "
+                           f"({2.0 * geometry.aft_radius:g} m)", "motor", "nozzle_diameter")
     motor = _reuse(cache, ("motor",) + _section_key(loaded, c.motor), lambda: build_motor(loaded))
     mass = build_mass(loaded)
     nozzle = c.motor.nozzle_station if c.motor.nozzle_station is not None else geometry.length

@@ -55,6 +55,7 @@ motor:
   propellant_mass: 0.823772
   propellant_station: 3.6776
   nozzle_station: 3.8132
+  nozzle_diameter: 0.0889           # RocketPy's nozzle_radius 44.45 mm (power-on base drag of the estimator)
 
 parachutes:
   - name: drogue

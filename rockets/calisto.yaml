@@ -39,6 +39,7 @@ motor:
   propellant_mass: 2.955912
   propellant_station: 2.136
   nozzle_station: 2.533
+  nozzle_diameter: 0.066            # RocketPy's nozzle_radius 33 mm (power-on base drag of the estimator)
 
 parachutes:
   - name: drogue

@@ -56,6 +56,7 @@ motor:
   propellant_mass: 2.474999
   propellant_station: 3.44175
   nozzle_station: 3.83971
+  nozzle_diameter: 0.0495           # RocketPy's nozzle_radius 49.5/2000 m (power-on base drag of the estimator)
 
 parachutes:
   - name: drogue

@@ -176,6 +176,10 @@ class MotorConfig(_Strict):
     propellant_mass: Annotated[float, Field(gt=0, le=100_000)] | None = Field(None, description="Propellant mass, kg; must equal wet minus dry mass.")
     propellant_station: Station | None = Field(None, description="Propellant CG station, m from the nose tip.")
     nozzle_station: Station | None = Field(None, description="Nozzle exit station, m. Default: the aft end of the body.")
+    nozzle_diameter: Annotated[float, Field(gt=0, le=10)] | None = Field(
+        None, description="Nozzle exit diameter, m: the part of the base the exhaust fills while the motor burns, "
+                          "which carries no base drag (the estimator's power-on drag). At most the body's aft "
+                          "diameter. Default: half the aft diameter.")
 
 
 # ======================================================================== parachutes
