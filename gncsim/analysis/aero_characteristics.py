@@ -222,6 +222,24 @@ class AeroCharacteristics:
         })
 
 
+def _check_reference_area(path: Path, reference_area: float) -> None:
+    """Refuse a DATCOM output run for another rocket: its SREF must be this rocket's π r².
+
+    DATCOM prints SREF with three decimals, so the test allows half a unit of the last printed digit
+    plus 1 %.
+    """
+    from gncsim.aero.datcom import parse_output
+    from gncsim.errors import GncsimInputError
+
+    srefs = {round(t.condition.sref, 9) for c in parse_output(path).cases for t in c.static
+             if np.isfinite(t.condition.sref) and t.condition.sref > 0}
+    for sref in sorted(srefs):
+        if abs(sref - reference_area) > 0.0005 + 0.01 * reference_area:
+            raise GncsimInputError(f"this DATCOM output is for another rocket: its reference area SREF is {sref:.6g} m², "
+                                   f"this rocket's is {reference_area:.6g} m² (π r²); give the output of the deck "
+                                   f"`gncsim datcom` writes for this file", file=path)
+
+
 def _datcom_tables(loaded, geometry, moment_reference: float, datcom_file: Path | None):
     """DATCOM's own tables and where they came from, or ``(None, None)``."""
     from gncsim.aero.datcom import load_tables
@@ -231,6 +249,8 @@ def _datcom_tables(loaded, geometry, moment_reference: float, datcom_file: Path 
     cfg = loaded.config.aero
     if datcom_file is not None:
         try:
+            if datcom_file.suffix.lower() != ".json":
+                _check_reference_area(datcom_file, geometry.reference_area)
             return load_tables(datcom_file, geometry), f"{datcom_file} (--datcom)"
         except GncsimInputError as exc:
             raise GncsimInputError(exc.message, file=exc.file or datcom_file, line=exc.line,

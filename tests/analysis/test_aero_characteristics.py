@@ -152,6 +152,8 @@ BAD = [
      "not Digital DATCOM output"),
     ("--datcom a failed DATCOM case", [str(ROCKETS / "calisto.yaml"), "--datcom",
                                        str(DATCOM / "errors" / "err1_mixed.out")], "--datcom"),
+    ("--datcom of another rocket", [str(ROCKETS / "calisto.yaml"), "--datcom",
+                                    str(DATCOM / "rocket" / "rocket_4fin_st.out")], "for another rocket"),
     ("--out is a file", [str(ROCKETS / "calisto.yaml"), "--out", "{file}"], "--out"),
 ]
 
