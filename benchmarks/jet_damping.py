@@ -67,7 +67,7 @@ def fly(model, software=None) -> dict:
     res = simulate(build_plant(model), software)
     s = res.summary()
     log = res.flight_log()
-    t, alpha, phase = log["time_s"], log["alpha_deg"], log["phase"]
+    t, alpha = log["time_s"], log["alpha_deg"]
     after = (t > s["rail_exit_time_s"] + 0.05) & (t < s["apogee_time_s"] - 1.0) & np.isfinite(alpha)
     burn = t <= s["burnout_time_s"]
     return {"apogee_m": s["apogee_m"], "burnout_speed_mps": float(np.interp(s["burnout_time_s"], t, log["speed_mps"])),

@@ -423,7 +423,8 @@ def plot_aero(ch: AeroCharacteristics, folder: str | Path) -> list[Path]:
     fig = Figure(figsize=(8, 5), constrained_layout=True)
     ax = fig.subplots()
     drag = est["drag_breakdown"]
-    ax.stackplot(est["mach"], *[drag[label] for label, _ in DRAG_CATEGORIES], labels=[l for l, _ in DRAG_CATEGORIES])
+    labels = [label for label, _ in DRAG_CATEGORIES]
+    ax.stackplot(est["mach"], *[drag[label] for label in labels], labels=labels)
     ax.set_xlabel("Mach")
     ax.set_ylabel("CA0 (power off)")
     ax.grid(True, alpha=0.3)
