@@ -497,7 +497,27 @@ def _actuator(loaded: LoadedRocket, model: FlightModel, cfg, i: int):
                            threshold=cfg.threshold, cone_deg=cfg.cone_deg)
 
 
-def _controller(cfg):
+def _scheduled(loaded: LoadedRocket, cfg, limit: float, common: dict):
+    """The gain-scheduled controller: its schedule read (file or inline) and its specific-force source."""
+    from .gnc.controllers import ScheduledController, load_schedule, schedule_from_data
+
+    if isinstance(cfg.schedule, str):
+        path = loaded.resolve(cfg.schedule)
+        if not path.is_file():
+            raise loaded.error(f"the gain-schedule file {str(path)!r} does not exist or is not a file",
+                               "controller", "schedule")
+        schedule = load_schedule(path)
+    else:
+        schedule = schedule_from_data(cfg.schedule.model_dump(exclude_none=True), loaded.lines, loaded.path,
+                                      ("controller", "schedule"), inline=True)
+    source = cfg.specific_force
+    if source == "auto":
+        source = "imu" if loaded.config.sensors is not None and loaded.config.sensors.imu is not None else "truth"
+    return ScheduledController(cfg.name, cfg.rate_hz, schedule=schedule, specific_force=source,
+                               output_limit=limit, **common)
+
+
+def _controller(cfg, loaded: LoadedRocket | None = None):
     from .gnc.controllers import LQRController, LTIController, PIDController, UserController
 
     limit = math.inf if cfg.output_limit is None else cfg.output_limit
@@ -516,6 +536,8 @@ def _controller(cfg):
         return LTIController(cfg.name, cfg.rate_hz, inputs_from=cfg.inputs_from, axes=cfg.axes, A=cfg.A, B=cfg.B,
                              C=cfg.C, D=cfg.D, num=cfg.num, den=cfg.den, dt=cfg.dt, method=cfg.method,
                              setpoint=cfg.setpoint, output_limit=limit, **common)
+    if cfg.type == "scheduled":
+        return _scheduled(loaded, cfg, limit, common)
     return UserController(cfg.name, cfg.rate_hz, python=cfg.python, params=dict(cfg.params), **common)
 
 
@@ -531,7 +553,7 @@ def build_control(loaded: LoadedRocket, model: FlightModel) -> list:
     blocks = []
     if c.controller is not None:
         try:
-            blocks.append(_controller(c.controller))
+            blocks.append(_controller(c.controller, loaded))
         except (ValueError, RegistryError) as exc:
             raise _block_error(loaded, exc, c.controller, "controller") from None
     for i, a in enumerate(c.actuators):

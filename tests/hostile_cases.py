@@ -264,6 +264,9 @@ MINIMAL_MEMBERS = {
     "lqr": {"type": "lqr", "states": ["roll_rate"], "axes": ["roll"], "A": [[-1.0]], "B": [[1.0]], "Q": [[1.0]],
             "R": [[1.0]]},
     "lti": {"type": "lti", "inputs_from": ["roll_rate"], "axes": ["roll"], "num": [1.0], "den": [1.0, 1.0]},
+    "scheduled": {"type": "scheduled", "schedule": {
+        "accumulated_velocity_total_mps": 300.0, "states": ["roll_rate"], "axes": ["roll"],
+        "breakpoints": [{"velocity_fraction": 0.0, "x_ref": [0.0], "u_ref": [0.0], "K": [[0.01]]}]}},
     "python": {"type": "python", "python": "tests.gnc.controllers.flight_code:RollDamper"},
 }
 

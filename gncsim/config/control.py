@@ -3,7 +3,7 @@
 Angles are in degrees (``_deg``); the builder (:func:`gncsim.build.build_control`)
 converts them to the radians of the flight-software blocks. An actuator's
 ``type`` selects its fields: ``fin_servos``, ``tvc``, ``reaction_wheel`` or ``rcs``;
-a controller's: ``pid``, ``lqr``, ``lti`` or ``python``.
+a controller's: ``pid``, ``lqr``, ``lti``, ``scheduled`` or ``python``.
 """
 
 from __future__ import annotations
@@ -12,9 +12,11 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag
 
+from .schedule import ScheduleFile
+
 __all__ = ["ActuatorConfig", "ControllerConfig", "CONTROL_TAGS", "FinServoConfig", "TvcConfig",
            "ReactionWheelConfig", "RcsConfig", "ThrusterConfig", "PidConfig", "PidLoopConfig", "LqrConfig",
-           "LtiConfig", "PythonControllerConfig", "TimeEvent", "AltitudeEvent", "event_value"]
+           "LtiConfig", "ScheduledConfig", "PythonControllerConfig", "TimeEvent", "AltitudeEvent", "event_value"]
 
 
 def _whole_number(v):
@@ -205,6 +207,18 @@ class LtiConfig(_Controller):
     setpoint: Vector | None = None
 
 
+class ScheduledConfig(_Controller):
+    """Gain-scheduled state feedback on the velocity fraction (gncsim.gnc.controllers.scheduled)."""
+
+    type: Literal["scheduled"]
+    schedule: Annotated[Union[Annotated[Annotated[str, Field(min_length=1, max_length=4096)], Tag("schedule-file")],
+                              Annotated[ScheduleFile, Tag("schedule-inline")]],
+                        Discriminator(lambda v: "schedule-file" if isinstance(v, str) else "schedule-inline")] = Field(
+        description="A schedule.json (contract C4; relative to the rocket file) or the schedule inline.")
+    specific_force: Literal["auto", "imu", "truth"] = Field(
+        "auto", description="Source of the integrated specific force: the IMU (auto when sensors has one) or the truth.")
+
+
 class PythonControllerConfig(_Controller):
     """The team's own flight code (gncsim.gnc.controllers.user documents the interface)."""
 
@@ -213,8 +227,9 @@ class PythonControllerConfig(_Controller):
     params: dict[Annotated[str, Field(pattern=r"^[A-Za-z_]\w{0,63}$")], Any] = Field(default_factory=dict, max_length=64)
 
 
-ControllerConfig = Annotated[Union[PidConfig, LqrConfig, LtiConfig, PythonControllerConfig], Field(discriminator="type")]
+ControllerConfig = Annotated[Union[PidConfig, LqrConfig, LtiConfig, ScheduledConfig, PythonControllerConfig],
+                             Field(discriminator="type")]
 
 #: Discriminator tags pydantic puts in error paths (not field names).
-CONTROL_TAGS = ("fin_servos", "tvc", "reaction_wheel", "rcs", "pid", "lqr", "lti", "python", "named-event",
+CONTROL_TAGS = ("fin_servos", "tvc", "reaction_wheel", "rcs", "pid", "lqr", "lti", "scheduled", "schedule-file", "schedule-inline", "python", "named-event",
                 "time-event", "altitude-event")

@@ -43,9 +43,10 @@ ACTUATORS.register("tvc", ThrustVectorControl)
 ACTUATORS.register("reaction_wheel", ReactionWheel)
 ACTUATORS.register("rcs", ReactionControl)
 
-from .controllers import LQRController, LTIController, PIDController, UserController  # noqa: E402
+from .controllers import LQRController, LTIController, PIDController, ScheduledController, UserController  # noqa: E402
 
 CONTROLLERS.register("pid", PIDController)
 CONTROLLERS.register("lqr", LQRController)
 CONTROLLERS.register("lti", LTIController)
+CONTROLLERS.register("scheduled", ScheduledController)
 CONTROLLERS.register("python", UserController)
