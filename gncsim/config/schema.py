@@ -19,6 +19,7 @@ from pydantic.json_schema import SkipJsonSchema
 from pydantic_core import PydanticCustomError
 
 from .control import CONTROL_TAGS, ActuatorConfig, ControllerConfig
+from .design import DesignConfig
 from .dispersions import DispersionsConfig
 from .sensors import NavigationConfig, SensorsConfig
 
@@ -455,3 +456,4 @@ class RocketFile(_Strict):
     actuators: list[ActuatorConfig] = Field(default_factory=list, max_length=8,
                                             description="Actuated fins, TVC, reaction wheels, RCS (each at its own rate).")
     controller: ControllerConfig | None = Field(None, description="The controller: pid, lqr, lti or python.")
+    design: DesignConfig | None = Field(None, description="Trajectory design and gain scheduling (gncsim design).")

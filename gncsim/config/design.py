@@ -1,0 +1,99 @@
+"""The ``design:`` section of the rocket file: trajectory optimisation and gain scheduling (``gncsim design``).
+
+Strict and bounded like the rest of the schema. Every field has a default, so
+``design: {}`` designs the nominal trajectory with the default weights.
+
+.. code-block:: yaml
+
+    design:
+      segments: 50                 # Hermite–Simpson segments (split between the burn and the coast)
+      breakpoints: 10              # on the velocity fraction, from rail exit to apogee
+      objective: {control_effort: 1.0, control_rate: 0.1, tilt: 0.0, drift: 1.0}
+      target_apogee_m: null        # a boundary condition when set (height above the site)
+      constraints: {max_alpha_deg: 8, max_dynamic_pressure_pa: null}
+      gains:
+        lqr: {Q: [[100, 0], [0, 1]], R: [[10]]}
+        # or python: package.module:function   (A, B, C, D, breakpoint) -> K
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+
+__all__ = ["DesignConfig", "ObjectiveConfig", "PathConstraintsConfig", "GainConfig", "LqrWeightsConfig",
+           "SolverConfig"]
+
+
+def _whole_number(v):
+    if isinstance(v, float) and v.is_integer() and abs(v) < 2**63:
+        return int(v)
+    return v
+
+
+Integer = Annotated[int, BeforeValidator(_whole_number)]
+Weight = Annotated[float, Field(ge=0, le=1e9)]
+Coefficient = Annotated[float, Field(ge=-1e9, le=1e9)]
+Matrix = Annotated[list[Annotated[list[Coefficient], Field(min_length=1, max_length=6)]], Field(min_length=1, max_length=6)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, strict=True, allow_inf_nan=False)
+
+
+class ObjectiveConfig(_Strict):
+    """Weights of J = ∫ (w_u u² + w_u̇ u̇² + w_θ θ²) dt + w_s (s_F / 1 km)², eq. (19) for the integral."""
+
+    control_effort: Weight = Field(1.0, description="w_u, on the yaw command squared (1/(rad²·s)).")
+    control_rate: Weight = Field(0.1, description="w_u̇, on the command's rate squared: keeps the command "
+                                                  "smooth enough for the mesh to resolve the attitude.")
+    tilt: Weight = Field(0.0, description="w_θ, on the tilt from the vertical squared.")
+    drift: Weight = Field(1.0, description="w_s, on the distance travelled along the heading at apogee (1/km²).")
+
+
+class PathConstraintsConfig(_Strict):
+    """Path constraints at every node and midpoint."""
+
+    max_alpha_deg: Annotated[float, Field(gt=0, le=30)] = Field(8.0, description="|α| limit, degrees.")
+    max_dynamic_pressure_pa: Annotated[float, Field(gt=0, le=1e7)] | None = Field(
+        None, description="Dynamic-pressure limit, Pa (none if absent).")
+    max_deflection_deg: Annotated[float, Field(gt=0, le=90)] | None = Field(
+        None, description="Command limit, degrees; default the actuator's deflection limit.")
+    max_rate_deg_s: Annotated[float, Field(gt=0, le=100_000)] | None = Field(
+        None, description="Command rate limit, deg/s; default the actuator's rate limit.")
+
+
+class LqrWeightsConfig(_Strict):
+    """LQR weights on the reduced model's states (yaw_angle, yaw_rate) and the yaw command."""
+
+    Q: Matrix = Field([[100.0, 0.0], [0.0, 1.0]], description="State weight, 2×2 (positive semi-definite).")
+    R: Matrix = Field([[10.0]], description="Command weight, 1×1 (positive).")
+
+
+class GainConfig(_Strict):
+    """How the gain of each breakpoint is made: LQR, or a function of the linear model named by its Python path."""
+
+    lqr: LqrWeightsConfig = Field(default_factory=LqrWeightsConfig)
+    python: Annotated[str, Field(pattern=r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*$")] | None = Field(
+        None, description="package.module:function taking (A, B, C, D, breakpoint) and returning K (1×2).")
+
+
+class SolverConfig(_Strict):
+    """IPOPT settings."""
+
+    max_iterations: Annotated[Integer, Field(ge=1, le=100_000)] = 500
+    tolerance: Annotated[float, Field(gt=0, le=1e-2)] = Field(1e-9, description="IPOPT tol and constraint tolerance.")
+
+
+class DesignConfig(_Strict):
+    """Trajectory design and gain scheduling (``gncsim design``, paper section V)."""
+
+    segments: Annotated[Integer, Field(ge=4, le=2000)] = Field(50, description="Hermite–Simpson segments in all.")
+    breakpoints: Annotated[Integer, Field(ge=2, le=200)] = Field(10, description="Breakpoints on the velocity fraction.")
+    objective: ObjectiveConfig = Field(default_factory=ObjectiveConfig)
+    target_apogee_m: Annotated[float, Field(gt=0, le=200_000)] | None = Field(
+        None, description="Apogee height above the site, m: a boundary condition when set.")
+    constraints: PathConstraintsConfig = Field(default_factory=PathConstraintsConfig)
+    gains: GainConfig = Field(default_factory=GainConfig)
+    solver: SolverConfig = Field(default_factory=SolverConfig)
