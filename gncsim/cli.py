@@ -477,6 +477,51 @@ def report(
 
 
 @app.command()
+def design(
+    rocket: Path = typer.Argument(..., help="Rocket file with a design: section (YAML)."),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder. Default: designs/<rocket file name>."),
+    as_json: bool = typer.Option(False, "--json", help="Print the summary as one JSON object on stdout."),
+    plots: bool = typer.Option(False, "--plots", help="Write the reference, gain and pole, and Bode plots."),
+) -> None:
+    """Design the reference trajectory (Hermite–Simpson collocation) and the gain schedule (schedule.json)."""
+    from .errors import GncsimInputError
+
+    out_dir = out if out is not None else Path("designs") / rocket.stem
+    try:
+        from .config.loader import load_rocket_file
+        from .design.pipeline import DesignFailure, run_design, write_design, write_last_iterate
+        from .outputs import StagedFolder
+
+        folder = StagedFolder(out_dir, "--out")
+        loaded = load_rocket_file(rocket)
+        try:
+            result = run_design(loaded)
+        except DesignFailure as exc:
+            with folder as stage:
+                written = write_last_iterate(exc.collocation, stage) if exc.collocation is not None else []
+                written = [folder.final(p) for p in written]
+            typer.echo(f"error: {exc}" + (f"; the last iterate is in {written[0]}" if written else ""), err=True)
+            raise typer.Exit(EXIT_REQUIREMENT)
+        with folder as stage:
+            written = [folder.final(p) for p in write_design(result, stage, plots=plots)]
+    except GncsimInputError as exc:
+        _fail_input(exc)
+    if as_json:
+        _print_json(result.summary())
+    else:
+        s = result.summary()
+        typer.echo(f"{s['rocket']}: IPOPT {s['solver_status']} in {s['iterations']} iterations, "
+                   f"{s['solve_time_s']:.2f} s; objective {s['objective']:.6g}; max defect {s['max_defect']:.2e}")
+        for j, b in enumerate(s["breakpoints"]):
+            worst = max(p[0] for p in b["poles"])
+            typer.echo(f"  breakpoint {j}: f = {b['velocity_fraction']:.3f}, t = {b['time']:.2f} s, "
+                       f"K = [{b['K'][0]:.4g}, {b['K'][1]:.4g}], slowest pole {worst:.3g}/s, "
+                       f"GM {b['gain_margin_db']:.1f} dB, PM {b['phase_margin_deg']:.1f}°")
+        for p in written:
+            typer.echo(f"wrote {p}")
+
+
+@app.command()
 def schema() -> None:
     """Print the JSON Schema of the rocket file (for editor autocompletion)."""
     from .config.schema import RocketFile

@@ -98,3 +98,16 @@ controller:
   disable: apogee
   loops:
     - {axis: roll, signal: roll_rate, kp: 0.03, ki: 0.3, output_limit: 0.1745}
+
+# Trajectory design and gain scheduling (gncsim design, docs/design.md): the reference from rail exit to
+# apogee that keeps the drift small for little tab effort, and an LQR gain at 10 breakpoints on the
+# velocity fraction. `gncsim design` writes designs/fin_tabs_114in/schedule.json; its controller.yaml
+# flies it (controller: {type: scheduled, schedule: ...}).
+design:
+  segments: 50
+  breakpoints: 10
+  objective: {control_effort: 1.0, control_rate: 0.1, drift: 1.0}
+  constraints: {max_alpha_deg: 8}
+  gains:
+    weights: {Q: [[1000, 0], [0, 1]], R: [[1]]}     # LQR weights on (yaw_angle, yaw_rate) and the command
+    roll: [0.5, 0.05]

@@ -12,7 +12,7 @@ Strict and bounded like the rest of the schema. Every field has a default, so
       target_apogee_m: null        # a boundary condition when set (height above the site)
       constraints: {max_alpha_deg: 8, max_dynamic_pressure_pa: null}
       gains:
-        lqr: {Q: [[100, 0], [0, 1]], R: [[10]]}
+        weights: {Q: [[1000, 0], [0, 1]], R: [[1]]}   # LQR
         # or python: package.module:function   (A, B, C, D, breakpoint) -> K
 """
 
@@ -67,16 +67,23 @@ class PathConstraintsConfig(_Strict):
 class LqrWeightsConfig(_Strict):
     """LQR weights on the reduced model's states (yaw_angle, yaw_rate) and the yaw command."""
 
-    Q: Matrix = Field([[100.0, 0.0], [0.0, 1.0]], description="State weight, 2×2 (positive semi-definite).")
-    R: Matrix = Field([[10.0]], description="Command weight, 1×1 (positive).")
+    Q: Matrix = Field([[1000.0, 0.0], [0.0, 1.0]], description="State weight, 2×2 (positive semi-definite).")
+    R: Matrix = Field([[1.0]], description="Command weight, 1×1 (positive).")
 
 
 class GainConfig(_Strict):
-    """How the gain of each breakpoint is made: LQR, or a function of the linear model named by its Python path."""
+    """How the gain of each breakpoint is made: LQR, or a function of the linear model named by its Python path.
 
-    lqr: LqrWeightsConfig = Field(default_factory=LqrWeightsConfig)
+    The in-plane (yaw) gain is designed; the pitch axis gets the same gain about a zero reference (the
+    rocket is axisymmetric), and the roll axis the fixed ``roll`` gains, which hold the body's roll so that
+    the yaw and pitch signals stay in the planes they were designed in.
+    """
+
+    weights: LqrWeightsConfig = Field(default_factory=LqrWeightsConfig, description="LQR weights (the default method).")
     python: Annotated[str, Field(pattern=r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*$")] | None = Field(
         None, description="package.module:function taking (A, B, C, D, breakpoint) and returning K (1×2).")
+    roll: Annotated[list[Annotated[float, Field(ge=0, le=100)]], Field(min_length=2, max_length=2)] = Field(
+        [0.5, 0.05], description="Roll gains on [roll_angle, roll_rate] (rad per rad, rad per rad/s).")
 
 
 class SolverConfig(_Strict):
