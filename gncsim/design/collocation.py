@@ -26,8 +26,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Problem", "Collocation", "solve", "hermite_simpson_objective", "hermite_simpson_defect",
+__all__ = ["Problem", "Collocation", "solve", "residuals", "active_constraints", "CONVERGED", "MAX_DEFECT", "hermite_simpson_objective", "hermite_simpson_defect",
            "hermite_simpson_midpoint", "STATE_SCALE"]
+
+#: IPOPT statuses taken as converged (with the defects below :data:`MAX_DEFECT`).
+CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+#: Largest defect of eqs. (20)–(21), in scaled units, of a converged solution.
+MAX_DEFECT = 1e-6
 
 #: Scale of each state (s, h, u, v, θ, r, m) for the solver.
 STATE_SCALE = np.array([1000.0, 1000.0, 100.0, 10.0, 0.1, 0.1, 10.0])
@@ -120,6 +125,7 @@ class Collocation:
     status : str
         IPOPT's return status (``Solve_Succeeded`` at convergence).
     success : bool
+        IPOPT converged (:data:`CONVERGED`) and the defects are below :data:`MAX_DEFECT`.
     iterations : int
     solve_time : float
         Wall time of the solve, s.
@@ -291,12 +297,13 @@ def solve(problem: Problem) -> Collocation:
         x_mid.append(zm)
         u_mid.append(um)
         powered_seg.append(np.full(n, bool(pw)))
-    result = Collocation(status, ok and status == "Solve_Succeeded", int(stats.get("iter_count", -1)), elapsed,
+    result = Collocation(status, ok and status in CONVERGED, int(stats.get("iter_count", -1)), elapsed,
                          float(value(J)), np.concatenate(t_nodes), np.vstack(x_nodes), np.concatenate(u_nodes),
                          np.concatenate(t_mid), np.vstack(x_mid), np.concatenate(u_mid), np.concatenate(powered_seg),
                          np.zeros((0, 7)), np.zeros((0, 7)))
     result.defects, result.midpoint_defects = residuals(model, result)
     result.active = active_constraints(problem, result)
+    result.success = result.success and result.max_defect < MAX_DEFECT
     return result
 
 

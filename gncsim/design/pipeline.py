@@ -229,8 +229,9 @@ def _finite(v, cap):
     return float(max(-cap, min(cap, v))) if not math.isnan(v) else None
 
 
-def controller_snippet(schedule_path: str, rate_hz: float = 100.0) -> str:
-    """The ``controller:`` section that flies the schedule."""
+def controller_snippet(schedule_path: str, rate_hz: float = 200.0) -> str:
+    """The ``controller:`` section that flies the schedule (200 Hz: the gains are designed in continuous time,
+    and the fin-tab loop chatters at 100 Hz)."""
     return ("controller:\n  type: scheduled\n  name: attitude\n"
             f"  rate_hz: {rate_hz:g}\n  enable: rail_exit\n  disable: apogee\n  schedule: {schedule_path}\n")
 

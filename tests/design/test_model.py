@@ -1,0 +1,65 @@
+"""The casadi design model against the compiled 6-DOF plant: derivatives, and the whole zero-control flight."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from gncsim.design.linearise import plant_derivative
+from gncsim.design.model import embed_state, project_state
+
+STATES = [  # (s, h, u, v, θ, r, m), command, time, powered
+    ([100.0, 1800.0, 250.0, 3.0, 0.06, 0.1, 21.0], 0.02, 1.5, True),
+    ([20.0, 1450.0, 60.0, -1.0, 0.05, -0.3, 22.2], -0.1, 0.6, True),
+    ([300.0, 3000.0, 100.0, 1.3, 0.1, 0.01, 19.6], -0.01, 10.0, False),
+    ([350.0, 3600.0, 20.0, 1.3, 0.9, 0.01, 19.5], 0.05, 20.0, False),
+]
+
+
+@pytest.mark.parametrize("x, u, t, powered", STATES)
+def test_the_casadi_model_is_the_compiled_plant_in_the_plane(fin_tabs, x, u, t, powered):
+    _, _, plant, pm, _ = fin_tabs
+    want = plant_derivative(plant, pm, x, u, t, powered)
+    got = pm.derivative(x, u, t, powered)
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+
+
+def test_embedding_and_projection_are_inverse(fin_tabs):
+    _, _, plant, pm, _ = fin_tabs
+    for x, *_ in STATES:
+        np.testing.assert_allclose(project_state(embed_state(x, plant.params[0], pm.heading), pm.heading)[0], x,
+                                   rtol=0, atol=1e-10)
+
+
+def _fly_model(pm, ol):
+    """The casadi model from rail exit with zero command: burn, then coast to apogee (vertical velocity zero)."""
+    x0 = ol.state_at(ol.rail_exit_time)
+    burn = solve_ivp(lambda t, y: pm.derivative(y, 0.0, t, True), (ol.rail_exit_time, pm.burnout), x0,
+                     method="DOP853", rtol=1e-9, atol=1e-9, dense_output=True)
+    apogee = lambda t, y: y[2] * math.cos(y[4]) - y[3] * math.sin(y[4])  # noqa: E731
+    apogee.terminal, apogee.direction = True, -1
+    coast = solve_ivp(lambda t, y: pm.derivative(y, 0.0, t, False), (pm.burnout, pm.burnout + 100.0),
+                      burn.y[:, -1], method="DOP853", rtol=1e-9, atol=1e-9, events=apogee, dense_output=True)
+    return burn, coast
+
+
+def test_with_zero_control_the_model_and_the_6dof_plant_agree_on_apogee_and_trajectory(fin_tabs):
+    _, _, _, pm, ol = fin_tabs
+    burn, coast = _fly_model(pm, ol)
+    t_apo = coast.t_events[0][0]
+    h_apo = coast.y_events[0][0][1]
+    ground = ol.states[0, 2]
+    # apogee height above the site within 1 % (measured: 0.01 %) and its time within 1 %
+    assert abs((h_apo - ground) - (ol.apogee_height - ground)) < 0.01 * (ol.apogee_height - ground)
+    assert abs(t_apo - ol.apogee_time) < 0.01 * ol.apogee_time
+    # the trajectory: height within 0.5 % of the apogee height, distance along the heading within 2 m,
+    # tilt within 0.5° up to 90 % of the time to apogee (past that the rocket noses over at low speed)
+    t = ol.t[(ol.t > ol.rail_exit_time) & (ol.t < 0.9 * t_apo)]
+    x = np.vstack([burn.sol(tt) if tt <= pm.burnout else coast.sol(tt) for tt in t])
+    ref = np.array([ol.state_at(tt) for tt in t])
+    assert np.abs(x[:, 1] - ref[:, 1]).max() < 0.005 * (ol.apogee_height - ground)
+    assert np.abs(x[:, 0] - ref[:, 0]).max() < 2.0
+    assert np.degrees(np.abs(x[:, 4] - ref[:, 4]).max()) < 0.5
