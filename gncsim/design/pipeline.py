@@ -132,6 +132,14 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
     if segments is not None or breakpoints is not None:
         cfg = cfg.model_copy(update={k: v for k, v in (("segments", segments), ("breakpoints", breakpoints))
                                      if v is not None})
+    if cfg.gains.python is not None:            # refused before any work
+        from ..registry import RegistryError
+        from .synthesis import GAIN_FUNCTIONS
+
+        try:
+            GAIN_FUNCTIONS.get(cfg.gains.python)
+        except RegistryError as exc:
+            raise loaded.error(str(exc), "design", "gains", "python") from None
     timings = {}
     start = time.perf_counter()
     model = build_model(loaded)

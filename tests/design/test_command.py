@@ -1,0 +1,187 @@
+"""``gncsim design``: outputs, the schedule it writes flown closed loop, bad input (exit 2), failures (exit 1)."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from gncsim.gnc.controllers import load_schedule
+from tests.hostile_cases import DATA, assert_refused, dump, invoke, key_lines, snapshot
+
+from .conftest import FIN_TABS
+
+
+def _data() -> dict:
+    data = yaml.safe_load(FIN_TABS.read_text())
+    data["motor"]["file"] = str(DATA / data["motor"]["file"].removeprefix("data/"))
+    return data
+
+
+@pytest.fixture(scope="module")
+def designed(tmp_path_factory):
+    """The example designed by the command line: (folder, summary)."""
+    work = tmp_path_factory.mktemp("design")
+    path = work / "rocket.yaml"
+    path.write_text(dump(_data()))
+    out = invoke(["design", path, "--json", "--plots", "--out", work / "out"], cwd=work)
+    assert out.code == 0, out.stderr
+    return work / "out", json.loads(out.stdout)
+
+
+def test_design_writes_the_reference_the_schedule_the_summary_and_the_plots(designed):
+    folder, summary = designed
+    for name in ("reference.parquet", "reference.csv", "schedule.json", "summary.json", "controller.yaml",
+                 "reference.png", "gains_poles.png", "bode_00.png", "bode_09.png"):
+        assert (folder / name).is_file(), name
+    assert summary["converged"] and summary["max_defect"] < 1e-6
+    assert summary["segments"] == 50 and len(summary["breakpoints"]) == 10
+    assert summary["drift_m"] < 0.3 * summary["open_loop_drift_m"]
+    for b in summary["breakpoints"]:
+        assert max(p[0] for p in b["poles"]) < 0.0
+        assert len(b["hankel_kept"]) == 2 and len(b["hankel_dropped"]) == 1
+    fr = [b["velocity_fraction"] for b in summary["breakpoints"]]
+    assert np.all(np.diff(fr) > 0) and fr[-1] == pytest.approx(0.95)
+    # the reference table: V_acc rises to V at apogee, the fraction to 1
+    csv = np.genfromtxt(folder / "reference.csv", delimiter=",", names=True)
+    assert np.all(np.diff(csv["accumulated_velocity_mps"]) >= 0)
+    assert csv["velocity_fraction"][-1] == pytest.approx(1.0)
+    assert csv["accumulated_velocity_mps"][-1] == pytest.approx(summary["accumulated_velocity_total_mps"])
+
+
+def test_the_schedule_is_contract_c4_and_its_gains_are_the_summary_s(designed):
+    folder, summary = designed
+    doc = json.loads((folder / "schedule.json").read_text())
+    assert doc["format"] == "gncsim-gain-schedule" and doc["version"] == 1
+    s = load_schedule(folder / "schedule.json")
+    assert s.states == ("roll_angle", "roll_rate", "pitch_angle", "pitch_rate", "yaw_angle", "yaw_rate")
+    assert s.axes == ("roll", "pitch", "yaw")
+    for j, b in enumerate(summary["breakpoints"]):
+        np.testing.assert_allclose(s.K[j, 2, 4:], b["K"])          # yaw: the designed gain
+        np.testing.assert_allclose(s.K[j, 1, 2:4], b["K"])         # pitch: the same gain
+        np.testing.assert_allclose(s.K[j, 0, :2], [0.5, 0.05])     # roll: the file's gains
+
+
+def _tilt_error_deg(result, reference_csv, heading):
+    from gncsim.dynamics import layout as L
+    from gncsim.gnc.controllers.signals import dcm_bi_batch
+
+    ref = np.genfromtxt(reference_csv, delimiter=",", names=True)
+    log = result.log[0, :result.log_rows[0]]
+    t = log[:, 0]
+    k = (t > result.event("rail_exit_time", 0)) & (t < result.event("apogee_time", 0))
+    xb = dcm_bi_batch(log[k][:, [L.LOG_COLUMNS.index(c) for c in ("q0", "q1", "q2", "q3")]])[:, 0, :]
+    th = np.interp(t[k], ref["time_s"], ref["theta_rad"])
+    xr = np.sin(th)[:, None] * heading + np.cos(th)[:, None] * np.array([0.0, 0.0, 1.0])
+    return np.degrees(np.arccos(np.clip(np.einsum("ni,ni->n", xb, xr), -1.0, 1.0)))
+
+
+def test_the_designed_schedule_flies_and_tracks_the_reference_in_the_turbulent_wind(designed, tmp_path):
+    from gncsim.build import build_flight_software, build_model, build_plant
+    from gncsim.config.loader import load_rocket_file
+    from gncsim.flight.simulation import simulate
+
+    folder, _ = designed
+    data = _data()
+    del data["design"]
+    data["controller"] = yaml.safe_load((folder / "controller.yaml").read_text())["controller"]
+    data["controller"]["schedule"] = str(folder / "schedule.json")
+    path = tmp_path / "scheduled.yaml"
+    path.write_text(dump(data))
+    loaded = load_rocket_file(path)
+    model = build_model(loaded)
+    closed = simulate(build_plant(model), build_flight_software(loaded, model))
+    opened = simulate(build_plant(model), None)
+    heading = np.array([1.0, 0.0, 0.0])                      # the rail points east
+    e_closed = _tilt_error_deg(closed, folder / "reference.csv", heading)
+    e_open = _tilt_error_deg(opened, folder / "reference.csv", heading)
+    rms = lambda e: float(np.sqrt(np.mean(e ** 2)))          # noqa: E731
+    # measured: 1.1° rms (4.8° peak) closed loop, 30.5° rms open loop
+    assert rms(e_closed) < 2.0 and e_closed.max() < 8.0
+    assert rms(e_open) > 10.0
+    assert closed.summary()["apogee_m"] > 0.97 * opened.summary()["apogee_m"]
+
+
+def _refuse(tmp_path, change, where, words):
+    data = _data()
+    change(data)
+    text = dump(data)
+    path = tmp_path / "rocket.yaml"
+    path.write_text(text)
+    work = tmp_path / "work"
+    work.mkdir()
+    before = snapshot(work)
+    out = invoke(["design", path, "--json"], cwd=work)
+    field = "".join(f"[{p}]" if isinstance(p, int) else ("." if i else "") + p for i, p in enumerate(where))
+    msg = assert_refused(out, path, key_lines(text)[where], field, before=before, folder=work)
+    assert words in msg, msg
+
+
+def _set(path, value):
+    def change(data):
+        d = data
+        for p in path[:-1]:
+            d = d[p]
+        if value is None:
+            del d[path[-1]]
+        else:
+            d[path[-1]] = copy.deepcopy(value)
+    return change
+
+
+BAD = {
+    "too few segments": (_set(("design", "segments"), 2), ("design", "segments"), "greater than or equal to 4"),
+    "segments as text": (_set(("design", "segments"), "fifty"), ("design", "segments"), "integer"),
+    "unknown key": (_set(("design", "segment"), 50), ("design", "segment"), "unknown key"),
+    "negative weight": (_set(("design", "objective", "drift"), -1.0), ("design", "objective", "drift"), "greater"),
+    "Q of the wrong shape": (_set(("design", "gains", "weights", "Q"), [[1, 0, 0], [0, 1, 0], [0, 0, 1]]),
+                             ("design", "gains", "weights", "Q"), "Q must be 2x2"),
+    "R of the wrong shape": (_set(("design", "gains", "weights", "R"), [[1, 0], [0, 1]]),
+                             ("design", "gains", "weights", "R"), "R must be 1x1"),
+    "alpha limit out of range": (_set(("design", "constraints", "max_alpha_deg"), 90),
+                                 ("design", "constraints", "max_alpha_deg"), "less than or equal to 30"),
+    "gain function that cannot be imported": (_set(("design", "gains", "python"), "no_such_team.gains:k"),
+                                              ("design", "gains", "python"), "no_such_team"),
+    "no design section": (_set(("design",), None), ("name",), "no design: section"),
+    "no fin servos": (lambda d: (d.pop("actuators"), d.pop("controller")), ("design",), "fin servos"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_a_malformed_design_section_exits_2_at_its_line(tmp_path, case):
+    change, where, words = BAD[case]
+    if case == "no design section":
+        # no section to point at: the message names the file and the missing section
+        data = _data()
+        change(data)
+        path = tmp_path / "rocket.yaml"
+        path.write_text(dump(data))
+        out = invoke(["design", path], cwd=tmp_path)
+        assert out.code == 2 and words in out.stderr and "Traceback" not in out.stderr
+        return
+    _refuse(tmp_path, change, where, words)
+
+
+@pytest.mark.parametrize("change, words", [
+    (_set(("design", "gains", "weights", "Q"), [[0.0, 0.0], [0.0, 0.0]]), "breakpoint 0"),
+    (lambda d: (_set(("design", "target_apogee_m"), 20000.0)(d), _set(("design", "solver"), {"max_iterations": 60})(d)),
+     "IPOPT"),
+])
+def test_an_unstable_breakpoint_or_an_infeasible_problem_exits_1_and_keeps_the_last_iterate(tmp_path, change,
+                                                                                           words):
+    data = _data()
+    change(data)
+    path = tmp_path / "rocket.yaml"
+    path.write_text(dump(data))
+    out = invoke(["design", path, "--out", tmp_path / "out"], cwd=tmp_path)
+    assert out.code == 1, out.stderr
+    assert words in out.stderr and "Traceback" not in out.stderr
+    assert (tmp_path / "out" / "last_iterate.csv").is_file()
+    if words == "IPOPT":
+        assert "target_apogee_m" in out.stderr                 # the constraint that is active
+    else:
+        assert "unstable" in out.stderr and "pole" in out.stderr

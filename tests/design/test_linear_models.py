@@ -1,0 +1,96 @@
+"""Linear models by automatic differentiation against the compiled plant; reduction; LQR; margins; refusal."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from gncsim.design.linearise import Linearisation, plant_jacobians
+from gncsim.design.reduction import reduce_attitude
+from gncsim.design.synthesis import design_gain, lqr_gain
+
+
+@pytest.fixture(scope="module")
+def breakpoints(fin_tabs, solved):
+    """Ten points along the 40-segment reference up to t = 8.6 s, where the pipeline's last breakpoint
+    (95 % of the velocity fraction) is: (x, u, t, powered)."""
+    _, _, _, pm, _ = fin_tabs
+    c = solved[40][1]
+    idx = np.linspace(0, np.searchsorted(c.t_nodes, 8.6), 10).astype(int)
+    return [(c.x_nodes[k], c.u_nodes[k], c.t_nodes[k] + 1e-3, c.t_nodes[k] + 1e-3 < pm.burnout) for k in idx]
+
+
+def test_automatic_differentiation_matches_finite_differences_of_the_compiled_plant(fin_tabs, breakpoints):
+    _, _, plant, pm, _ = fin_tabs
+    lin = Linearisation(pm)
+    for x, u, t, p in breakpoints:
+        lm = lin(x, u, t, p)
+        A, B = plant_jacobians(plant, pm, x, u, t, p)
+        assert np.linalg.norm(lm.A - A) < 1e-4 * np.linalg.norm(A), t
+        assert np.linalg.norm(lm.B - B) < 1e-4 * np.linalg.norm(B), t
+        np.testing.assert_array_equal(lm.C[:, [4, 5]], np.eye(2))
+        assert np.all(lm.D == 0.0)
+
+
+def test_lqr_gain_of_a_double_integrator_is_the_closed_form():
+    q1, q2, r = 4.0, 1.0, 0.25
+    K = lqr_gain([[0, 1], [0, 0]], [[0], [1]], np.diag([q1, q2]), [[r]])
+    want = [math.sqrt(q1 / r), math.sqrt(q2 / r + 2 * math.sqrt(q1 / r))]
+    np.testing.assert_allclose(K.ravel(), want, rtol=1e-9)
+
+
+def test_reduction_keeps_a_two_state_core_and_drops_a_decoupled_fast_state():
+    # (v, θ, r) with v a fast state that θ and r do not see: the reduced model is the (θ, r) block
+    A = np.array([[-50.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -4.0, -0.8]])
+    B = np.array([[0.0], [0.0], [2.0]])
+    C = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    red = reduce_attitude(A, B, C, np.zeros((2, 1)))
+    np.testing.assert_allclose(red.A, A[1:, 1:], atol=1e-8)
+    np.testing.assert_allclose(red.B, B[1:], atol=1e-8)
+    assert red.minimal_order == 2 and red.hankel_dropped.size == 0
+
+
+def test_reduction_reports_hankel_values_kept_and_dropped_at_a_breakpoint(fin_tabs, breakpoints):
+    _, _, _, pm, _ = fin_tabs
+    lm = Linearisation(pm)(*breakpoints[3])
+    red = reduce_attitude(lm.A_att, lm.B_att, lm.C_att, lm.D_att)
+    assert red.hankel_kept.size == 2 and red.hankel_dropped.size == 1
+    assert red.hankel_kept.min() >= red.hankel_dropped.max()
+    # the reduced model keeps the fast pitch oscillation of the full one (within 5 % in frequency)
+    full = np.abs(np.linalg.eigvals(lm.A_att)).max()
+    reduced = np.abs(np.linalg.eigvals(red.A)).max()
+    assert abs(reduced - full) < 0.05 * full
+
+
+def test_the_lqr_gain_stabilises_the_full_attitude_model_at_every_breakpoint(fin_tabs, breakpoints):
+    _, _, _, pm, _ = fin_tabs
+    lin = Linearisation(pm)
+    for bp in breakpoints:
+        lm = lin(*bp)
+        red = reduce_attitude(lm.A_att, lm.B_att, lm.C_att, lm.D_att)
+        g = design_gain(red, lm, np.diag([1000.0, 1.0]), [[1.0]])
+        assert g.stable and np.all(g.poles.real < 0)
+        assert g.phase_margin_deg > 10.0            # 12° at the end of the coast, 75–87° under power
+
+
+def zero_gain(A, B, C, D, breakpoint):
+    """A user gain function that gives no feedback."""
+    return [[0.0, 0.0]]
+
+
+def wrong_shape(A, B, C, D, breakpoint):
+    """A user gain function that returns three gains."""
+    return [1.0, 2.0, 3.0]
+
+
+def test_a_user_gain_function_is_used_and_its_shape_checked(fin_tabs, breakpoints):
+    _, _, _, pm, _ = fin_tabs
+    lm = Linearisation(pm)(*breakpoints[0])
+    red = reduce_attitude(lm.A_att, lm.B_att, lm.C_att, lm.D_att)
+    g = design_gain(red, lm, None, None, python="tests.design.test_linear_models:zero_gain")
+    np.testing.assert_allclose(np.sort(g.poles.real), np.sort(np.linalg.eigvals(lm.A_att).real))
+    assert not g.stable                                    # the open-loop gravity turn diverges slowly
+    with pytest.raises(ValueError, match="1x2"):
+        design_gain(red, lm, None, None, python="tests.design.test_linear_models:wrong_shape")
