@@ -482,6 +482,8 @@ def design(
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output folder. Default: designs/<rocket file name>."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as one JSON object on stdout."),
     plots: bool = typer.Option(False, "--plots", help="Write the reference, gain and pole, and Bode plots."),
+    write: bool = typer.Option(False, "--write", help="Replace the rocket file's controller: section by the "
+                                                      "scheduled controller that flies the new schedule."),
 ) -> None:
     """Design the reference trajectory (Hermite–Simpson collocation) and the gain schedule (schedule.json)."""
     from .errors import GncsimInputError
@@ -489,7 +491,7 @@ def design(
     out_dir = out if out is not None else Path("designs") / rocket.stem
     try:
         from .config.loader import load_rocket_file
-        from .design.pipeline import DesignFailure, run_design, write_design, write_last_iterate
+        from .design.pipeline import DesignFailure, run_design, write_controller, write_design, write_last_iterate
         from .outputs import StagedFolder
 
         folder = StagedFolder(out_dir, "--out")
@@ -504,6 +506,9 @@ def design(
             raise typer.Exit(EXIT_REQUIREMENT)
         with folder as stage:
             written = [folder.final(p) for p in write_design(result, stage, plots=plots)]
+        if write:
+            write_controller(rocket, folder.path / "schedule.json")
+            written.append(rocket)
     except GncsimInputError as exc:
         _fail_input(exc)
     if as_json:

@@ -24,7 +24,7 @@ import numpy as np
 from ..dynamics import layout as L
 
 __all__ = ["DesignResult", "DesignFailure", "run_design", "write_design", "write_last_iterate", "schedule_document",
-           "controller_snippet",
+           "controller_snippet", "with_controller_section", "write_controller",
            "SCHEDULE_STATES", "SCHEDULE_AXES", "LAST_FRACTION"]
 
 #: The states and axes of the schedule a design writes.
@@ -132,6 +132,17 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
     if segments is not None or breakpoints is not None:
         cfg = cfg.model_copy(update={k: v for k, v in (("segments", segments), ("breakpoints", breakpoints))
                                      if v is not None})
+    Q, R = np.asarray(cfg.gains.weights.Q, float), np.asarray(cfg.gains.weights.R, float)
+    if Q.shape != (2, 2):
+        raise loaded.error(f"Q must be 2x2 (yaw_angle, yaw_rate), got {Q.shape[0]}x{Q.shape[1]}",
+                           "design", "gains", "weights", "Q")
+    if R.shape != (1, 1):
+        raise loaded.error(f"R must be 1x1 (the yaw command), got {R.shape[0]}x{R.shape[1]}",
+                           "design", "gains", "weights", "R")
+    if np.any(np.linalg.eigvalsh(0.5 * (Q + Q.T)) < -1e-12):
+        raise loaded.error("Q must be positive semi-definite", "design", "gains", "weights", "Q")
+    if R[0, 0] <= 0.0:
+        raise loaded.error("R must be positive", "design", "gains", "weights", "R")
     if cfg.gains.python is not None:            # refused before any work
         from ..registry import RegistryError
         from .synthesis import GAIN_FUNCTIONS
@@ -168,13 +179,6 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
     timings["reference"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     lin = Linearisation(pm)
-    Q, R = np.asarray(cfg.gains.weights.Q, float), np.asarray(cfg.gains.weights.R, float)
-    if Q.shape != (2, 2):
-        raise loaded.error(f"Q must be 2x2 (yaw_angle, yaw_rate), got {Q.shape[0]}x{Q.shape[1]}",
-                           "design", "gains", "weights", "Q")
-    if R.shape != (1, 1):
-        raise loaded.error(f"R must be 1x1 (the yaw command), got {R.shape[0]}x{R.shape[1]}",
-                           "design", "gains", "weights", "R")
     frac = ref["velocity_fraction"]
     for j, f in enumerate(np.linspace(frac[0], LAST_FRACTION, cfg.breakpoints)):
         t = float(np.interp(f, frac, ref["t"]))
@@ -242,6 +246,39 @@ def controller_snippet(schedule_path: str, rate_hz: float = 200.0) -> str:
     and the fin-tab loop chatters at 100 Hz)."""
     return ("controller:\n  type: scheduled\n  name: attitude\n"
             f"  rate_hz: {rate_hz:g}\n  enable: rail_exit\n  disable: apogee\n  schedule: {schedule_path}\n")
+
+
+def with_controller_section(text: str, snippet: str) -> str:
+    """The rocket-file ``text`` with its top-level ``controller:`` block replaced by ``snippet`` (or added at the end).
+
+    The block runs from the ``controller:`` line to the next line that starts a top-level key or comment.
+    """
+    import re
+
+    lines = text.splitlines(keepends=True)
+    start = next((i for i, ln in enumerate(lines) if re.match(r"^controller\s*:", ln)), None)
+    if start is None:
+        return text + ("" if text.endswith("\n") else "\n") + "\n" + snippet
+    end = start + 1
+    while end < len(lines) and (lines[end].strip() == "" or lines[end][:1] in (" ", "\t")):
+        end += 1
+    return "".join(lines[:start]) + snippet + ("\n" if end < len(lines) else "") + "".join(lines[end:])
+
+
+def write_controller(rocket_path, schedule_path) -> None:
+    """Put the scheduled controller that flies ``schedule_path`` into the rocket file (checked, then atomically)."""
+    import os
+    from pathlib import Path
+
+    from ..config.loader import parse_rocket_text
+    from ..outputs import write_text_atomic
+    from ..textfile import read_user_text
+
+    rocket_path = Path(rocket_path)
+    rel = os.path.relpath(Path(schedule_path).resolve(), rocket_path.resolve().parent)
+    text = with_controller_section(read_user_text(rocket_path, "rocket file"), controller_snippet(rel))
+    parse_rocket_text(text, rocket_path)            # the edited file must still be a valid rocket file
+    write_text_atomic(rocket_path, text, "--write")
 
 
 def write_design(result: DesignResult, stage, plots: bool = False) -> list:

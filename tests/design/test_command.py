@@ -142,6 +142,9 @@ BAD = {
                              ("design", "gains", "weights", "Q"), "Q must be 2x2"),
     "R of the wrong shape": (_set(("design", "gains", "weights", "R"), [[1, 0], [0, 1]]),
                              ("design", "gains", "weights", "R"), "R must be 1x1"),
+    "Q not positive semi-definite": (_set(("design", "gains", "weights", "Q"), [[-1, 0], [0, 1]]),
+                                     ("design", "gains", "weights", "Q"), "positive semi-definite"),
+    "R zero": (_set(("design", "gains", "weights", "R"), [[0.0]]), ("design", "gains", "weights", "R"), "positive"),
     "alpha limit out of range": (_set(("design", "constraints", "max_alpha_deg"), 90),
                                  ("design", "constraints", "max_alpha_deg"), "less than or equal to 30"),
     "gain function that cannot be imported": (_set(("design", "gains", "python"), "no_such_team.gains:k"),
@@ -185,3 +188,19 @@ def test_an_unstable_breakpoint_or_an_infeasible_problem_exits_1_and_keeps_the_l
         assert "target_apogee_m" in out.stderr                 # the constraint that is active
     else:
         assert "unstable" in out.stderr and "pole" in out.stderr
+
+
+def test_write_puts_the_scheduled_controller_into_the_rocket_file(tmp_path):
+    from gncsim.config.loader import load_rocket_file
+    from gncsim.design.pipeline import with_controller_section
+
+    text = "name: x\ncontroller:\n  type: pid\n  loops:\n    - {axis: roll}\n# next\nsimulation: {dt: 0.01}\n"
+    out = with_controller_section(text, "controller:\n  type: scheduled\n")
+    assert out == "name: x\ncontroller:\n  type: scheduled\n\n# next\nsimulation: {dt: 0.01}\n"
+    assert with_controller_section("name: x\n", "controller: {}\n") == "name: x\n\ncontroller: {}\n"
+    path = tmp_path / "rocket.yaml"
+    path.write_text(dump(_data()))
+    out = invoke(["design", path, "--write", "--out", tmp_path / "designs"], cwd=tmp_path)
+    assert out.code == 0, out.stderr
+    c = load_rocket_file(path).config.controller
+    assert c.type == "scheduled" and c.schedule == "designs/schedule.json" and c.rate_hz == 200
