@@ -31,6 +31,7 @@ COMMANDS = {
     "montecarlo-resume": (["montecarlo", str(MC), "--workers", "1"], ("--resume",), "folder"),
     "sweep": (["sweep", str(CALISTO), "--param", "wind_speed=0:2:2", "--workers", "1"], ("--out", "-o"), "folder"),
     "datcom": (["datcom", str(CALISTO)], ("-o", "--output"), "file"),
+    "design": (["design", str(ROCKETS / "fin_tabs_114in.yaml")], ("--out", "-o"), "folder"),
 }
 CASES = [(cmd, opt, kind) for cmd, (_, opts, what) in COMMANDS.items() for opt in opts
          for kind in (FOLDER_KINDS if what == "folder" else FILE_KINDS)]

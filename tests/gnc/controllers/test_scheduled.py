@@ -262,3 +262,30 @@ def test_an_inline_schedule_with_a_gain_of_the_wrong_shape_is_refused_at_its_lin
     msg = assert_refused(out, path, key_lines(text)[where], "controller.schedule.breakpoints[1].K",
                          before=snapshot(work), folder=work)
     assert "K must be 1x1" in msg
+
+
+def test_with_an_imu_the_velocity_fraction_comes_from_its_accelerometer_in_flight(tmp_path):
+    (tmp_path / "schedule.json").write_text(json.dumps(HAND_WRITTEN))
+    imu = {"rate_hz": 100, "station": 1.6, "accelerometer": {"scale_factor": [0.01, 0.01, 0.01],
+                                                            "bias_mps2": [0.05, 0.05, 0.05]}}
+    values = {}
+    for source in ("auto", "truth"):
+        data = _fin_tabs_data()
+        data["sensors"] = {"seed": 3, "imu": imu}
+        data["controller"] = {"type": "scheduled", "name": "roll", "rate_hz": 200, "schedule": "schedule.json",
+                              "specific_force": source, "disable": {"time": 15.0}}
+        path = tmp_path / f"{source}.yaml"
+        path.write_text(dump(data))
+        loaded = load_rocket_file(path)
+        model = build_model(loaded)
+        software = build_flight_software(loaded, model)
+        ctl = next(b for b in software.blocks if isinstance(b, ScheduledController))
+        assert ctl.specific_force == ("imu" if source == "auto" else "truth")
+        if source == "auto":
+            assert any(c.consumer == "roll" and c.input == "imu" and c.producer == "imu"
+                       for c in software.connections)
+        simulate(build_plant(model), software, t_end=15.0)
+        values[source] = ctl.accumulated.value[0]
+    # a 1 % scale factor and a 0.05 m/s² bias: the IMU's V_acc within 1.5 % of the truth's
+    assert values["auto"] == pytest.approx(values["truth"], rel=0.015)
+    assert values["auto"] != values["truth"]
