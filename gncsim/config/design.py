@@ -23,6 +23,7 @@ from typing import Annotated
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
 __all__ = ["DesignConfig", "ObjectiveConfig", "PathConstraintsConfig", "GainConfig", "LqrWeightsConfig",
+           "PolePlacementConfig",
            "SolverConfig"]
 
 
@@ -71,6 +72,13 @@ class LqrWeightsConfig(_Strict):
     R: Matrix = Field([[1.0]], description="Command weight, 1×1 (positive).")
 
 
+class PolePlacementConfig(_Strict):
+    """PD gains by pole placement: the reduced model's closed-loop poles at ω_n (−ζ ± j√(1−ζ²))."""
+
+    damping: Annotated[float, Field(gt=0, le=5)] = Field(0.7, description="ζ of the placed pair.")
+    natural_frequency: Annotated[float, Field(gt=0, le=1000)] = Field(10.0, description="ω_n of the placed pair, rad/s.")
+
+
 class GainConfig(_Strict):
     """How the gain of each breakpoint is made: LQR, or a function of the linear model named by its Python path.
 
@@ -80,6 +88,8 @@ class GainConfig(_Strict):
     """
 
     weights: LqrWeightsConfig = Field(default_factory=LqrWeightsConfig, description="LQR weights (the default method).")
+    pole_placement: PolePlacementConfig | None = Field(
+        None, description="PD gains on (yaw_angle, yaw_rate) by pole placement instead of LQR.")
     python: Annotated[str, Field(pattern=r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*$")] | None = Field(
         None, description="package.module:function taking (A, B, C, D, breakpoint) and returning K (1×2).")
     roll: Annotated[list[Annotated[float, Field(ge=0, le=100)]], Field(min_length=2, max_length=2)] = Field(

@@ -189,7 +189,7 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
         reduced = reduce_attitude(lm.A_att, lm.B_att, lm.C_att, lm.D_att)
         info = {"index": j, "velocity_fraction": float(f), "time": t, "state": x.tolist(), "command": u}
         try:
-            gain = design_gain(reduced, lm, Q, R, cfg.gains.python, info)
+            gain = design_gain(reduced, lm, Q, R, cfg.gains.python, info, cfg.gains.pole_placement)
         except ValueError as exc:
             raise loaded.error(str(exc), "design", "gains", "python") from None
         bp = {"velocity_fraction": float(f), "time": t, "x": x, "u": u, "linear": lm, "reduced": reduced,

@@ -1,4 +1,4 @@
-"""A gain per breakpoint (paper section V.C): LQR with control.lqr, or the user's function; poles and margins.
+"""A gain per breakpoint (paper section V.C): LQR with control.lqr, PD by pole placement, or the user's function.
 
 The gain K (1×2) acts on the measured (yaw_angle, yaw_rate) errors,
 u = u_ref − K (y − y_ref). It is designed on the reduced model
@@ -18,7 +18,7 @@ import numpy as np
 
 from ..registry import Registry
 
-__all__ = ["GainDesign", "lqr_gain", "design_gain", "GAIN_FUNCTIONS", "UnstableBreakpoint"]
+__all__ = ["GainDesign", "lqr_gain", "placed_gain", "design_gain", "GAIN_FUNCTIONS", "UnstableBreakpoint"]
 
 #: Where a user's gain function is resolved: ``package.module:function`` (A, B, C, D, breakpoint) -> K.
 GAIN_FUNCTIONS = Registry("gain function", "(A, B, C, D, breakpoint) -> K (1x2)", ())
@@ -51,6 +51,23 @@ def lqr_gain(A, B, Q, R) -> np.ndarray:
     return np.asarray(K, float).reshape(1, -1)
 
 
+def placed_gain(A, B, damping: float, natural_frequency: float) -> np.ndarray:
+    """PD gain K = [k_θ, k_r] that puts the 2-state model's poles at ω_n (−ζ ± j√(1−ζ²)) (``control.place``).
+
+    For ζ ≥ 1 the poles are real: ω_n (−ζ ± √(ζ²−1)), distinct (ζ = 1 is nudged to 1 + 1e-6).
+    """
+    import control
+
+    z, w = float(damping), float(natural_frequency)
+    if abs(z - 1.0) < 1e-6:
+        z = 1.0 + 1e-6
+    if z < 1.0:
+        poles = [complex(-z * w, w * math.sqrt(1 - z * z)), complex(-z * w, -w * math.sqrt(1 - z * z))]
+    else:
+        poles = [w * (-z + math.sqrt(z * z - 1)), w * (-z - math.sqrt(z * z - 1))]
+    return np.asarray(control.place(np.asarray(A, float), np.asarray(B, float), poles), float).reshape(1, -1)
+
+
 def _margins(A, B, C, K) -> tuple[float, float]:
     import control
 
@@ -61,8 +78,10 @@ def _margins(A, B, C, K) -> tuple[float, float]:
     return gm_db, pm
 
 
-def design_gain(reduced, linear, Q, R, python: str | None = None, breakpoint: dict | None = None) -> GainDesign:
-    """The gain of a breakpoint: LQR on the reduced model, or ``python`` (a gain function's path) on the full one.
+def design_gain(reduced, linear, Q, R, python: str | None = None, breakpoint: dict | None = None,
+                placement=None) -> GainDesign:
+    """The gain of a breakpoint: LQR on the reduced model, PD by pole placement on it (``placement``, with
+    ``damping`` and ``natural_frequency``), or ``python`` (a gain function's path) on the full model.
 
     Raises
     ------
@@ -70,7 +89,9 @@ def design_gain(reduced, linear, Q, R, python: str | None = None, breakpoint: di
         If the user's function returns something that is not a finite 1×2 gain.
     """
     A, B, C = linear.A_att, linear.B_att, linear.C_att
-    if python is None:
+    if python is None and placement is not None:
+        K = placed_gain(reduced.A, reduced.B, placement.damping, placement.natural_frequency)
+    elif python is None:
         K = lqr_gain(reduced.A, reduced.B, Q, R)
     else:
         fn = GAIN_FUNCTIONS.get(python)

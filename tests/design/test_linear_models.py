@@ -9,7 +9,7 @@ import pytest
 
 from gncsim.design.linearise import Linearisation, plant_jacobians
 from gncsim.design.reduction import reduce_attitude
-from gncsim.design.synthesis import design_gain, lqr_gain
+from gncsim.design.synthesis import design_gain, lqr_gain, placed_gain
 
 
 @pytest.fixture(scope="module")
@@ -94,3 +94,31 @@ def test_a_user_gain_function_is_used_and_its_shape_checked(fin_tabs, breakpoint
     assert not g.stable                                    # the open-loop gravity turn diverges slowly
     with pytest.raises(ValueError, match="1x2"):
         design_gain(red, lm, None, None, python="tests.design.test_linear_models:wrong_shape")
+
+
+@pytest.mark.parametrize("zeta, wn", [(0.7, 10.0), (1.5, 4.0), (1.0, 6.0)])
+def test_pole_placement_puts_the_reduced_model_s_poles_where_asked(zeta, wn):
+    A = np.array([[0.0, 1.0], [-9.0, -0.4]])
+    B = np.array([[0.0], [3.0]])
+    K = placed_gain(A, B, zeta, wn)
+    poles = np.linalg.eigvals(A - B @ K)
+    # the characteristic polynomial s² + 2ζω s + ω²
+    np.testing.assert_allclose(np.real(np.poly(poles)), [1.0, 2 * zeta * wn, wn * wn], rtol=1e-5)
+
+
+def test_pole_placement_on_the_reduced_model_and_its_check_on_the_full_one(fin_tabs, breakpoints):
+    from gncsim.config.design import PolePlacementConfig
+
+    _, _, _, pm, _ = fin_tabs
+    lin = Linearisation(pm)
+    placement = PolePlacementConfig(damping=0.7, natural_frequency=30.0)
+    stable = []
+    for bp in breakpoints:
+        lm = lin(*bp)
+        red = reduce_attitude(lm.A_att, lm.B_att, lm.C_att, lm.D_att)
+        stable.append(design_gain(red, lm, None, None, placement=placement).stable)
+    # past rail exit, placing the pair beyond the 21 rad/s pitch oscillation stabilises the full model; at
+    # rail exit (24 m/s) the reduced model's real modes make the same placement unstable in the full one,
+    # which the design refuses (exit 1)
+    assert stable[1:] == [True] * (len(breakpoints) - 1)
+    assert stable[0] is False
