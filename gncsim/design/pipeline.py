@@ -25,11 +25,13 @@ from ..dynamics import layout as L
 
 __all__ = ["DesignResult", "DesignFailure", "run_design", "write_design", "write_last_iterate", "schedule_document",
            "controller_snippet", "with_controller_section", "write_controller",
-           "SCHEDULE_STATES", "SCHEDULE_AXES", "LAST_FRACTION"]
+           "SCHEDULE_STATES", "SCHEDULE_AXES", "LAST_FRACTION", "SNIPPET_RATE_HZ"]
 
 #: The states and axes of the schedule a design writes.
 SCHEDULE_STATES = ("roll_angle", "roll_rate", "pitch_angle", "pitch_rate", "yaw_angle", "yaw_rate")
 SCHEDULE_AXES = ("roll", "pitch", "yaw")
+#: Rate of the controller the snippet writes, Hz (and of the sampled-loop check).
+SNIPPET_RATE_HZ = 200.0
 #: The last breakpoint's velocity fraction.
 LAST_FRACTION = 0.95
 
@@ -64,7 +66,8 @@ class DesignResult:
     model: object = None
 
     def summary(self) -> dict:
-        """Solver status, iterations, time, objective, maximum defect, and per breakpoint the poles and margins."""
+        """Solver status, iterations, time, objective, maximum defect, and per breakpoint the poles and margins
+        (and ``sampled_radius``: the loop with the servo lag sampled at :data:`SNIPPET_RATE_HZ`)."""
         c = self.collocation
         return {
             "rocket": self.name, "solver_status": c.status, "converged": c.success, "iterations": c.iterations,
@@ -76,7 +79,8 @@ class DesignResult:
             "accumulated_velocity_total_mps": self.total_velocity, "active_constraints": list(c.active),
             "timings_s": dict(self.timings),
             "breakpoints": [{k: b[k] for k in ("velocity_fraction", "time", "K", "poles", "gain_margin_db",
-                                               "phase_margin_deg", "hankel_kept", "hankel_dropped")}
+                                               "phase_margin_deg", "hankel_kept", "hankel_dropped",
+                                               "sampled_radius")}
                             for b in self.breakpoints],
         }
 
@@ -124,7 +128,7 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
     from .model import PlanarModel
     from .reduction import reduce_attitude
     from .reference import accumulated_velocity, dense_reference, design_plant, forward_integrate, open_loop
-    from .synthesis import design_gain
+    from .synthesis import design_gain, sampled_radius
 
     cfg = loaded.config.design
     if cfg is None:
@@ -192,7 +196,9 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
             gain = design_gain(reduced, lm, Q, R, cfg.gains.python, info, cfg.gains.pole_placement)
         except ValueError as exc:
             raise loaded.error(str(exc), "design", "gains", "python") from None
+        radius = sampled_radius(lm, gain.K, servos.servo.tau, SNIPPET_RATE_HZ)
         bp = {"velocity_fraction": float(f), "time": t, "x": x, "u": u, "linear": lm, "reduced": reduced,
+              "sampled_radius": radius,
               "K": gain.K.ravel().tolist(), "poles": [[float(p.real), float(p.imag)] for p in gain.poles],
               "gain_margin_db": gain.gain_margin_db, "phase_margin_deg": gain.phase_margin_deg,
               "hankel_kept": reduced.hankel_kept.tolist(), "hankel_dropped": reduced.hankel_dropped.tolist(),
@@ -241,7 +247,7 @@ def _finite(v, cap):
     return float(max(-cap, min(cap, v))) if not math.isnan(v) else None
 
 
-def controller_snippet(schedule_path: str, rate_hz: float = 200.0) -> str:
+def controller_snippet(schedule_path: str, rate_hz: float = SNIPPET_RATE_HZ) -> str:
     """The ``controller:`` section that flies the schedule (200 Hz: the gains are designed in continuous time,
     and the fin-tab loop chatters at 100 Hz)."""
     return ("controller:\n  type: scheduled\n  name: attitude\n"

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..registry import Registry
 
-__all__ = ["GainDesign", "lqr_gain", "placed_gain", "design_gain", "GAIN_FUNCTIONS", "UnstableBreakpoint"]
+__all__ = ["GainDesign", "lqr_gain", "placed_gain", "design_gain", "sampled_radius", "GAIN_FUNCTIONS", "UnstableBreakpoint"]
 
 #: Where a user's gain function is resolved: ``package.module:function`` (A, B, C, D, breakpoint) -> K.
 GAIN_FUNCTIONS = Registry("gain function", "(A, B, C, D, breakpoint) -> K (1x2)", ())
@@ -105,3 +105,26 @@ def design_gain(reduced, linear, Q, R, python: str | None = None, breakpoint: di
     poles = np.linalg.eigvals(A - B @ K @ C)
     gm, pm = _margins(A, B, C, K)
     return GainDesign(K, poles, gm, pm)
+
+
+def sampled_radius(linear, K, time_constant: float, rate_hz: float) -> float:
+    """Spectral radius of the loop with a first-order servo lag, sampled at ``rate_hz`` (zero-order hold).
+
+    The attitude subsystem is augmented with the servo, δ̇ = (u − δ)/τ, discretised with
+    ``control.sample_system`` and closed with u = −K y at every sample; below 1 the sampled linear loop is
+    stable (rate limits and quantisation are not in it).
+    """
+    import control
+
+    A, B, C = linear.A_att, linear.B_att, linear.C_att
+    n = A.shape[0]
+    K = np.asarray(K, float).reshape(1, -1)
+    if time_constant > 0.0:
+        Aa = np.block([[A, B], [np.zeros((1, n)), -np.ones((1, 1)) / time_constant]])
+        Ba = np.vstack([np.zeros((n, 1)), [[1.0 / time_constant]]])
+        Ca = np.hstack([C, np.zeros((C.shape[0], 1))])
+    else:
+        Aa, Ba, Ca = A, B, C
+    sysd = control.sample_system(control.ss(Aa, Ba, Ca, np.zeros((Ca.shape[0], 1))), 1.0 / rate_hz, method="zoh")
+    closed = np.asarray(sysd.A) - np.asarray(sysd.B) @ K @ np.asarray(sysd.C)
+    return float(np.abs(np.linalg.eigvals(closed)).max())

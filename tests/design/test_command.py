@@ -44,6 +44,7 @@ def test_design_writes_the_reference_the_schedule_the_summary_and_the_plots(desi
     for b in summary["breakpoints"]:
         assert max(p[0] for p in b["poles"]) < 0.0
         assert len(b["hankel_kept"]) == 2 and len(b["hankel_dropped"]) == 1
+        assert 0.99 < b["sampled_radius"] < 1.0            # stable with the 10 ms servo at 200 Hz
     fr = [b["velocity_fraction"] for b in summary["breakpoints"]]
     assert np.all(np.diff(fr) > 0) and fr[-1] == pytest.approx(0.95)
     # the reference table: V_acc rises to V at apogee, the fraction to 1

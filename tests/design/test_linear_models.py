@@ -122,3 +122,22 @@ def test_pole_placement_on_the_reduced_model_and_its_check_on_the_full_one(fin_t
     # which the design refuses (exit 1)
     assert stable[1:] == [True] * (len(breakpoints) - 1)
     assert stable[0] is False
+
+
+def test_the_sampled_loop_check_is_the_continuous_one_as_the_rate_grows():
+    from gncsim.design.linearise import LinearModel
+    from gncsim.design.synthesis import sampled_radius
+
+    # θ̈ = u (double integrator in the attitude block), K = [4, 2]: continuous poles −2 (double)
+    A = np.zeros((7, 7))
+    A[4, 5] = 1.0
+    A[3, 3] = -5.0                                   # the side velocity decays on its own
+    B = np.zeros((7, 1))
+    B[5, 0] = 1.0
+    C = np.zeros((2, 7))
+    C[0, 4] = C[1, 5] = 1.0
+    lm = LinearModel(A, B, C, np.zeros((2, 1)))
+    K = [[4.0, 2.0]]
+    for rate in (100.0, 1000.0):
+        assert sampled_radius(lm, K, 0.0, rate) == pytest.approx(math.exp(-2.0 / rate), rel=2e-2)
+    assert sampled_radius(lm, [[4000.0, 2000.0]], 0.0, 100.0) > 1.0        # too much gain for 100 Hz
