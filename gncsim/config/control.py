@@ -231,5 +231,5 @@ ControllerConfig = Annotated[Union[PidConfig, LqrConfig, LtiConfig, ScheduledCon
                              Field(discriminator="type")]
 
 #: Discriminator tags pydantic puts in error paths (not field names).
-CONTROL_TAGS = ("fin_servos", "tvc", "reaction_wheel", "rcs", "pid", "lqr", "lti", "scheduled", "schedule-file", "schedule-inline", "python", "named-event",
-                "time-event", "altitude-event")
+CONTROL_TAGS = ("fin_servos", "tvc", "reaction_wheel", "rcs", "pid", "lqr", "lti", "scheduled", "python", "named-event",
+                "time-event", "altitude-event", "schedule-file", "schedule-inline")

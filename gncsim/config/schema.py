@@ -455,5 +455,5 @@ class RocketFile(_Strict):
         None, description="Uncertain parameters for `gncsim montecarlo` (docs/montecarlo.md).")
     actuators: list[ActuatorConfig] = Field(default_factory=list, max_length=8,
                                             description="Actuated fins, TVC, reaction wheels, RCS (each at its own rate).")
-    controller: ControllerConfig | None = Field(None, description="The controller: pid, lqr, lti or python.")
+    controller: ControllerConfig | None = Field(None, description="The controller: pid, lqr, lti, scheduled or python.")
     design: DesignConfig | None = Field(None, description="Trajectory design and gain scheduling (gncsim design).")
