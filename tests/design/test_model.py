@@ -52,14 +52,15 @@ def test_with_zero_control_the_model_and_the_6dof_plant_agree_on_apogee_and_traj
     t_apo = coast.t_events[0][0]
     h_apo = coast.y_events[0][0][1]
     ground = ol.states[0, 2]
-    # apogee height above the site within 1 % (measured: 0.01 %) and its time within 1 %
-    assert abs((h_apo - ground) - (ol.apogee_height - ground)) < 0.01 * (ol.apogee_height - ground)
-    assert abs(t_apo - ol.apogee_time) < 0.01 * ol.apogee_time
-    # the trajectory: height within 0.5 % of the apogee height, distance along the heading within 2 m,
-    # tilt within 0.5° up to 90 % of the time to apogee (past that the rocket noses over at low speed)
+    # apogee height above the site within 1 % (measured: 0.3 mm of 2272 m) and its time within 1 % (1 ms)
+    assert abs((h_apo - ground) - (ol.apogee_height - ground)) < 1e-4 * (ol.apogee_height - ground)
+    assert abs(t_apo - ol.apogee_time) < 1e-3 * ol.apogee_time
+    # the trajectory up to 90 % of the time to apogee: height within 5 cm, distance along the heading within
+    # 1 cm, tilt within 0.001° (measured 0.3 mm, 4 µm, 3e-5°: the spin of the canted fins, which the planar
+    # model leaves out, does not couple into the plane)
     t = ol.t[(ol.t > ol.rail_exit_time) & (ol.t < 0.9 * t_apo)]
     x = np.vstack([burn.sol(tt) if tt <= pm.burnout else coast.sol(tt) for tt in t])
     ref = np.array([ol.state_at(tt) for tt in t])
-    assert np.abs(x[:, 1] - ref[:, 1]).max() < 0.005 * (ol.apogee_height - ground)
-    assert np.abs(x[:, 0] - ref[:, 0]).max() < 2.0
-    assert np.degrees(np.abs(x[:, 4] - ref[:, 4]).max()) < 0.5
+    assert np.abs(x[:, 1] - ref[:, 1]).max() < 0.05
+    assert np.abs(x[:, 0] - ref[:, 0]).max() < 0.01
+    assert np.degrees(np.abs(x[:, 4] - ref[:, 4]).max()) < 1e-3
