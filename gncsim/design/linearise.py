@@ -44,19 +44,23 @@ class LinearModel:
 
     @property
     def A_att(self):
+        """A of the attitude subsystem (v, θ, r), 3×3."""
         i = list(ATTITUDE_STATES)
         return self.A[np.ix_(i, i)]
 
     @property
     def B_att(self):
+        """B of the attitude subsystem, 3×1."""
         return self.B[list(ATTITUDE_STATES)]
 
     @property
     def C_att(self):
+        """C of the attitude subsystem: (θ, r) from (v, θ, r), 2×3."""
         return self.C[:, list(ATTITUDE_STATES)]
 
     @property
     def D_att(self):
+        """D, 2×1 (zero)."""
         return self.D
 
 
