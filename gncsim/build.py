@@ -428,16 +428,61 @@ def build_sensing(loaded: LoadedRocket, model: FlightModel, seeds=None) -> list:
                 raise loaded.error(f"sensor {cfg.name!r} ({cfg.type}) cannot be built: {exc}", *where, "type") from None
     if c.navigation is not None:
         nav = c.navigation
-        if nav.rate_hz > 1.0 / model.settings.dt + 1e-9:
-            raise loaded.error(f"{nav.rate_hz:g} Hz is above the plant's rate limit, 1/dt = "
+        rate_hz = 100.0 if nav.rate_hz is None else nav.rate_hz
+        if rate_hz > 1.0 / model.settings.dt + 1e-9:
+            raise loaded.error(f"{rate_hz:g} Hz is above the plant's rate limit, 1/dt = "
                                f"{1.0 / model.settings.dt:g} Hz", "navigation", "rate_hz")
+        if nav.type == "ekf":
+            return blocks + _ekf_blocks(loaded, model, blocks)
         try:
-            blocks.append(NAVIGATION.create(nav.type, "navigation", nav.rate_hz, **nav.params))
+            blocks.append(NAVIGATION.create(nav.type, "navigation", rate_hz, **nav.params))
         except RegistryError as exc:
             raise loaded.error(str(exc), "navigation", "type") from None
         except (TypeError, ValueError) as exc:
             raise loaded.error(f"navigation ({nav.type}) cannot be built: {exc}", "navigation", "type") from None
     return blocks
+
+
+def _ekf_blocks(loaded: LoadedRocket, model: FlightModel, sensors: list) -> list:
+    """The pad alignment and the error-state EKF of ``navigation: {type: ekf}``, wired to the built sensors."""
+    from .gnc.navigation import ErrorStateEkf, MassProfile, PadAlignment
+    from .gnc.sensors import Barometer, Gps, Imu, Magnetometer
+
+    nav = loaded.config.navigation
+    by_type = {kind: next((b for b in sensors if isinstance(b, kind)), None) for kind in (Imu, Gps, Barometer, Magnetometer)}
+    imu = by_type[Imu]
+    if imu is None:
+        raise loaded.error("the EKF propagates with an IMU: add sensors.imu (type imu)", "navigation", "type")
+    if nav.rate_hz is not None and abs(nav.rate_hz - imu.rate_hz) > 1e-9:
+        raise loaded.error(f"the EKF runs with every IMU sample: rate_hz must be the IMU's {imu.rate_hz:g} Hz "
+                           "(or left out)", "navigation", "rate_hz")
+    rocket, env = model.rocket, model.environment
+    from .dynamics.frames import quat_from_dcm_bi
+    from .flight.model import rail_attitude
+
+    nominal_q = quat_from_dcm_bi(rail_attitude(env.rail))
+    try:
+        align = PadAlignment("alignment", 1.0, imu=imu, magnetometer=by_type[Magnetometer], pad_time_s=nav.pad_time_s,
+                             accel_bias_sigma=nav.initial_accel_bias_sigma_mps2,
+                             magnetic_disturbance_sigma_nT=nav.magnetic_disturbance_sigma_nT,
+                             heading_sigma_deg=nav.heading_sigma_deg, nominal_attitude=nominal_q)
+        profile = MassProfile(rocket.motor.time, rocket.motor.thrust, rocket.mass.wet_mass, rocket.mass.dry_mass,
+                              rocket.mass.wet_cg, rocket.mass.dry_cg, rocket.ignition_time)
+        ekf = ErrorStateEkf("navigation", imu.rate_hz, imu=imu, gps=by_type[Gps], barometer=by_type[Barometer],
+                            magnetometer=by_type[Magnetometer], mass_profile=profile,
+                            initial_position=(0.0, 0.0, env.site.elevation), gravity=env.gravity,
+                            gravity_k1=env.gravity_k1, gravity_k2=env.gravity_k2,
+                            **{f: getattr(nav, f) for f in EKF_TUNING})
+    except ValueError as exc:
+        raise _block_error(loaded, exc, nav, "navigation") from None
+    return [align, ekf]
+
+
+#: ``navigation:`` fields passed to :class:`~gncsim.gnc.navigation.ErrorStateEkf` as they are.
+EKF_TUNING = ("covariance_scale", "initial_position_sigma_m", "initial_velocity_sigma_mps",
+              "initial_accel_bias_sigma_mps2", "gyro_bias_sigma_deg_per_s", "gyro_noise_deg_per_rt_h",
+              "accel_noise_mps_per_rt_h", "gyro_bias_walk_deg_per_h_rt_h", "accel_bias_walk_mps2_rt_h",
+              "descent_accel_sigma_mps2", "apply_scale_factor_calibration")
 
 
 # ---------------------------------------------------------------------------------------- flight software

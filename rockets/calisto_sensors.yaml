@@ -92,4 +92,4 @@ sensors:
     soft_iron: [[1.05, 0.02, 0.00], [0.02, 0.98, 0.01], [0.00, 0.01, 1.03]]
     hard_iron_nT: [30, -20, 15]
     noise_nT: 10
-navigation: {type: truth, rate_hz: 100}
+navigation: {type: ekf}

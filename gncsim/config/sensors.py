@@ -14,10 +14,10 @@ import math
 from typing import Annotated
 
 import numpy as np
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 __all__ = ["GyroConfig", "AccelerometerConfig", "ImuConfig", "BarometerConfig", "GpsConfig", "MagnetometerConfig",
-           "CustomSensorConfig", "SensorsConfig", "NavigationConfig", "MAX_SENSOR_RATE_HZ"]
+           "CustomSensorConfig", "SensorsConfig", "NavigationConfig", "MAX_SENSOR_RATE_HZ", "EKF_FIELDS"]
 
 MAX_SENSOR_RATE_HZ = 10_000.0
 """Highest sample rate the schema takes, Hz (1 / the smallest dt); the builder also refuses a rate above 1/dt."""
@@ -186,9 +186,59 @@ class SensorsConfig(_Strict):
     custom: list[CustomSensorConfig] = Field(default_factory=list, max_length=16)
 
 
-class NavigationConfig(_Strict):
-    """The navigation block: ``truth`` (the true state) or a team's own filter by its Python path."""
+_Sigma = Annotated[float, Field(ge=0, le=1e4)]
 
-    type: str = Field("truth", pattern=_TYPE_PATTERN, description="'truth' or a Python path 'package.module:Class'.")
-    rate_hz: _Rate = Field(100.0, description="Output rate, Hz.")
+#: Fields of ``navigation:`` that only the EKF reads.
+EKF_FIELDS = ("covariance_scale", "pad_time_s", "initial_position_sigma_m", "initial_velocity_sigma_mps",
+              "initial_accel_bias_sigma_mps2", "gyro_bias_sigma_deg_per_s", "magnetic_disturbance_sigma_nT",
+              "heading_sigma_deg", "gyro_noise_deg_per_rt_h", "accel_noise_mps_per_rt_h",
+              "gyro_bias_walk_deg_per_h_rt_h", "accel_bias_walk_mps2_rt_h", "descent_accel_sigma_mps2",
+              "apply_scale_factor_calibration")
+
+
+class NavigationConfig(_Strict):
+    """The navigation block: ``truth`` (the true state), ``ekf`` (pad alignment and the error-state EKF) or a
+    team's own filter by its Python path."""
+
+    type: str = Field("truth", pattern=_TYPE_PATTERN,
+                      description="'truth', 'ekf' or a Python path 'package.module:Class'.")
+    rate_hz: _Rate | None = Field(None, description="Output rate, Hz (default: the IMU's rate for 'ekf', else 100).")
     params: dict[str, _ParamValue] = Field(default_factory=dict, description="Keyword arguments of a user class.")
+    covariance_scale: Annotated[float, Field(gt=0, le=1e6)] = Field(
+        1.0, description="EKF: multiplies the process noise (the navigation covariance scale).")
+    pad_time_s: Annotated[float, Field(gt=0, le=3600)] = Field(
+        30.0, description="EKF: averaging time of the alignment on the pad before ignition, s.")
+    initial_position_sigma_m: _Sigma = Field(1.0, description="EKF: initial σ of each position axis, m.")
+    initial_velocity_sigma_mps: Annotated[float, Field(ge=0, le=100)] = Field(
+        0.05, description="EKF: initial σ of each velocity axis, m/s.")
+    initial_accel_bias_sigma_mps2: Annotated[float, Field(ge=0, le=100)] = Field(
+        0.1, description="EKF: prior σ of the accelerometer bias (it tilts the levelling), m/s².")
+    gyro_bias_sigma_deg_per_s: Annotated[float, Field(ge=0, le=100)] = Field(
+        0.0, description="EKF: added to the σ of the gyro bias averaged on the pad, °/s.")
+    magnetic_disturbance_sigma_nT: Annotated[float, Field(ge=0, le=1e5)] = Field(
+        100.0, description="EKF: σ of the field the compensation (26) leaves, per axis, nT.")
+    heading_sigma_deg: Annotated[float, Field(ge=0, le=180)] = Field(
+        5.0, description="EKF without a magnetometer: σ of the heading taken from the rail, degrees.")
+    gyro_noise_deg_per_rt_h: Annotated[float, Field(ge=0, le=1000)] | None = Field(
+        None, description="EKF process noise: angular random walk, °/√h (default: the IMU's).")
+    accel_noise_mps_per_rt_h: Annotated[float, Field(ge=0, le=1000)] | None = Field(
+        None, description="EKF process noise: velocity random walk, m/s/√h (default: the IMU's).")
+    gyro_bias_walk_deg_per_h_rt_h: Annotated[float, Field(ge=0, le=1e5)] | None = Field(
+        None, description="EKF: gyro-bias random walk, °/h/√h (default: from the IMU's bias instability).")
+    accel_bias_walk_mps2_rt_h: Annotated[float, Field(ge=0, le=100)] | None = Field(
+        None, description="EKF: accelerometer-bias random walk, m/s²/√h (default: from the IMU's bias instability).")
+    descent_accel_sigma_mps2: Annotated[float, Field(ge=0, le=1000)] = Field(
+        1.0, description="EKF under the parachute: acceleration noise density of the velocity random walk, m/s²/√Hz.")
+
+    apply_scale_factor_calibration: bool = Field(
+        True, description="EKF: divide the IMU's samples by 1 + its scale factors (the IMU's calibration).")
+
+    @model_validator(mode="after")
+    def _ekf_fields_for_ekf(self):
+        if self.type != "ekf":
+            extra = [f for f in EKF_FIELDS if f in self.model_fields_set]
+            if extra:
+                raise ValueError(f"{extra[0]} is a field of navigation type 'ekf', not of {self.type!r}")
+        elif self.params:
+            raise ValueError("params is for a user class; the EKF takes its fields directly")
+        return self

@@ -29,6 +29,9 @@ CONTROLLERS = Registry("controller type", BLOCK_SIGNATURE, _INTERFACE)
 ACTUATORS = Registry("actuator type", BLOCK_SIGNATURE, _INTERFACE)
 
 NAVIGATION.register("truth", TruthNavigation)
+from .navigation import ErrorStateEkf  # noqa: E402
+
+NAVIGATION.register("ekf", ErrorStateEkf)
 SENSORS.register("imu", Imu)
 SENSORS.register("barometer", Barometer)
 SENSORS.register("gps", Gps)

@@ -77,7 +77,8 @@ class FlightSoftware:
     order : list of Block
         Execution order at a sample instant.
     records : dict
-        ``{block name: [(t, {port: message}), ...]}`` when ``record`` is set.
+        ``{block name: [(t, {port: message}), ...]}`` when ``record`` is set, and ``records["plant"]``:
+        ``[(t, {"truth": PlantTruth})]`` at every instant some block ran.
 
     Raises
     ------
@@ -218,6 +219,8 @@ class FlightSoftware:
         if callable(truth):
             truth = truth()
         state.latest[(PLANT, "truth")] = truth
+        if self.record:
+            self.records.setdefault(PLANT, []).append((t, {"truth": truth}))
         for b in due:
             inputs = {}
             for c in self.connections:

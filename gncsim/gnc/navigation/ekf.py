@@ -1,0 +1,377 @@
+"""An error-state (multiplicative) extended Kalman filter: strapdown IMU, GPS, barometer, magnetometer.
+
+Nominal state: position p (ENU from the launch point, z above sea level, m), velocity v (ENU,
+m/s), attitude q_IB (scalar first), gyro bias b_g (rad/s) and accelerometer bias b_a (m/s²).
+Error state (15, :data:`gncsim.gnc.sensors.base.ERROR_STATE`): δx = (δp, δv, δθ, δb_g, δb_a), the
+attitude error a small rotation of the body frame, q = q̂ ⊗ δq(δθ).
+
+Propagation with every IMU sample (ω̃, f̃, the average of the samples at both ends of the step, and
+divided by the IMU's calibrated 1 + SF), over Δt since the last one:
+
+    ω̂ = ω̃ − b̂_g,   f̂ = f̃ − b̂_a − ω̂̇ × r − ω̂ × (ω̂ × r)    (the IMU's lever arm r from the CG, eq. (23);
+                                                   ω̂̇ the difference of two gyro samples over Δt)
+    p ← p + v Δt + ½ a Δt²,  v ← v + a Δt,  a = Ĉ_IB f̂ + (0, 0, −g(z))
+    q ← q ⊗ exp(ω̂ Δt)
+    δẋ = A δx + w:  δṗ = δv,  δv̇ = −Ĉ_IB [f̂×] δθ − Ĉ_IB δb_a,  δθ̇ = −[ω̂×] δθ − δb_g,  δḃ = 0
+    P ← F P Fᵀ + Q Δt,  F = I + A Δt,  Q = s · diag(Ĉ VRW² Ĉᵀ, ARW², q_bg, q_ba)
+
+with s the covariance scale (a number or one per flight), the ARW and VRW the IMU's own by default,
+and q_b = 2σ_b²/τ from the IMU's bias instability (or a floor). Under the parachute the plant has no
+attitude (3-DOF descent): the filter then drops the IMU and keeps position and velocity, the velocity a
+random walk of density ``descent_accel_sigma``² (descent mode, entered when the estimated vertical speed
+has been negative for ``descent_delay_s``; the parachute opens at apogee plus its delay).
+
+Updates (Joseph form), each with the sensor's own R and H (:meth:`measurement_covariance`,
+:meth:`observation_matrix` of the sensor blocks):
+
+* GPS (position and velocity, when ``valid``): the antenna at r_a from the CG, the fix ``latency_s`` old,
+  h = p̂ + Ĉ_IB r_a − v̂ L + ½ â L², v̂ + Ĉ_IB(ω̂ × r_a) − â L; H adds −Ĉ_IB [r_a×] on δθ and −L on δv.
+* Barometer altitude: h = H(ẑ − v̂_z τ) − H(z_ref), H(z) = R_E z/(R_E + z) the geopotential height the
+  pressure altitude measures, τ = Δt e^(−Δt/T)/(1 − e^(−Δt/T)) the delay of a steady climb through the
+  sensor's lag of time constant T sampled every Δt, z_ref the height over the sensor's reference samples.
+* Magnetometer (compensated, eq. (26)), on the pad only (before launch is detected).
+
+The filter starts from :class:`~gncsim.gnc.navigation.alignment.PadAlignment` (attitude, its covariance and
+correlation with the accelerometer bias, gyro bias), at the launch point at rest.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..blocks import Block
+from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, NavEstimate
+from ..sensors.base import ERROR_STATE, N_ERROR_STATE, dcm_bi_batch
+from .alignment import AlignmentSolution
+from .kernels import MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, propagate, update
+
+__all__ = ["ErrorStateEkf", "MassProfile", "EARTH_RADIUS"]
+
+EARTH_RADIUS = 6_356_766.0
+"""Earth radius of the standard atmosphere's geopotential height, m."""
+
+_LAUNCH_ACCEL = 2.0 * 9.80665  # |f| above which the filter considers the rocket launched
+
+
+def _per_flight(value, n: int, what: str) -> np.ndarray:
+    a = np.asarray(value, dtype=float)
+    if a.ndim == 0:
+        return np.full(n, float(a))
+    if a.shape != (n,):
+        raise ValueError(f"{what} has {a.size} values for a batch of {n} flights")
+    return a.copy()
+
+
+class MassProfile:
+    """The nominal mass and CG station against time a flight computer carries (from the motor's curve).
+
+    Parameters
+    ----------
+    time, thrust : array_like
+        The thrust curve, s from ignition and N.
+    wet_mass, dry_mass : float
+        Mass at ignition and burnout, kg (the mass falls with the impulse delivered, eq. (1)).
+    wet_cg, dry_cg : float
+        CG stations at those masses, m (eq. (17): linear in mass between them).
+    ignition_time : float
+        Ignition, s.
+    """
+
+    def __init__(self, time, thrust, wet_mass, dry_mass, wet_cg, dry_cg, ignition_time=0.0):
+        t = np.asarray(time, dtype=float)
+        f = np.asarray(thrust, dtype=float)
+        impulse = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(t))])
+        total = impulse[-1] if impulse[-1] > 0 else 1.0
+        self.time = t + float(ignition_time)
+        self.mass = float(wet_mass) - (float(wet_mass) - float(dry_mass)) * impulse / total
+        self.wet_mass, self.dry_mass = float(wet_mass), float(dry_mass)
+        self.wet_cg, self.dry_cg = float(wet_cg), float(dry_cg)
+
+    def at(self, t: float) -> tuple[float, float]:
+        """Mass (kg) and CG station (m) at time ``t``."""
+        m = float(np.interp(t, self.time, self.mass, left=self.wet_mass, right=self.dry_mass))
+        span = self.wet_mass - self.dry_mass
+        frac = (m - self.dry_mass) / span if span > 0 else 0.0
+        return m, self.dry_cg + frac * (self.wet_cg - self.dry_cg)
+
+
+class ErrorStateEkf(Block):
+    """The error-state EKF of N flights at once (``navigation: {type: ekf}``; equations in the module docstring).
+
+    Parameters
+    ----------
+    name : str
+        Block name (default ``'navigation'``).
+    rate_hz : float
+        Rate, Hz: the IMU's (the filter propagates with every IMU sample).
+    imu : Imu
+        The IMU block (its lever arm, ARW and VRW).
+    gps, barometer, magnetometer : sensor blocks, optional
+        Aiding sensors; each is used with its own R and H.
+    mass_profile : MassProfile
+        Nominal mass and CG against time (the estimate's mass; the IMU's and antenna's lever arms).
+    initial_position : array_like (3,)
+        The launch point's CG position, ENU, m (z above sea level).
+    gravity, gravity_k1, gravity_k2 : float
+        g(z) = gravity (1 − k₁ z + k₂ z²), z above sea level.
+    covariance_scale : float or array_like (N,)
+        Multiplies the process noise (the paper's navigation covariance scale).
+    initial_position_sigma_m, initial_velocity_sigma_mps : float
+        Initial σ of the position (each axis) and velocity.
+    initial_accel_bias_sigma_mps2 : float
+        Initial σ of the accelerometer bias (the alignment uses the same prior).
+    gyro_bias_sigma_deg_per_s : float
+        Floor of the initial gyro-bias σ (added to the pad average's).
+    gyro_noise_deg_per_rt_h, accel_noise_mps_per_rt_h : float, optional
+        Process noise ARW and VRW; default the IMU's own.
+    gyro_bias_walk_deg_per_h_rt_h, accel_bias_walk_mps2_rt_h : float, optional
+        Bias random walks (°/h/√h, m/s²/√h); default from the IMU's bias instability (2σ²/τ), at least 1e-3 of it.
+    descent_accel_sigma_mps2 : float
+        Acceleration density under the parachute, m/s²/√Hz.
+    descent_delay_s : float
+        Time the estimated vertical speed must stay negative before descent mode.
+    apply_scale_factor_calibration : bool
+        Divide the IMU's samples by its calibrated scale factors, 1 + SF (the ``scale_factor`` of the sensors
+        section, as a flight computer applies its IMU's calibration, like eq. (26) for the magnetometer).
+    """
+
+    kind = "navigation"
+    outputs = {"estimate": NavEstimate}
+
+    def __init__(self, name: str = "navigation", rate_hz: float = 100.0, *, imu, gps=None, barometer=None,
+                 magnetometer=None, mass_profile: MassProfile, initial_position, gravity: float = 9.80665,
+                 gravity_k1: float = 0.0, gravity_k2: float = 0.0, covariance_scale=1.0,
+                 initial_position_sigma_m: float = 1.0, initial_velocity_sigma_mps: float = 0.05,
+                 initial_accel_bias_sigma_mps2: float = 0.1, gyro_bias_sigma_deg_per_s: float = 0.0,
+                 gyro_noise_deg_per_rt_h=None, accel_noise_mps_per_rt_h=None, gyro_bias_walk_deg_per_h_rt_h=None,
+                 accel_bias_walk_mps2_rt_h=None, descent_accel_sigma_mps2: float = 1.0,
+                 descent_delay_s: float = 0.5, apply_scale_factor_calibration: bool = True, sources=None):
+        super().__init__(name, rate_hz, sources)
+        self.imu, self.gps, self.barometer, self.magnetometer = imu, gps, barometer, magnetometer
+        ins = {"imu": ImuSample, "alignment": AlignmentSolution}
+        if gps is not None:
+            ins["gps"] = GpsFix
+        if barometer is not None:
+            ins["baro"] = BarometerSample
+        if magnetometer is not None:
+            ins["mag"] = MagnetometerSample
+        self.inputs = ins
+        self.sources = {"imu": imu.name, **({"gps": gps.name} if gps is not None else {}),
+                        **({"baro": barometer.name} if barometer is not None else {}),
+                        **({"mag": magnetometer.name} if magnetometer is not None else {}), **self.sources}
+        self.apply_calibration = bool(apply_scale_factor_calibration)
+        unit = np.ones(3)
+        self.gyro_gain = 1.0 / (1.0 + imu.gyro.scale_factor) if self.apply_calibration else unit
+        self.accel_gain = 1.0 / (1.0 + imu.accelerometer.scale_factor) if self.apply_calibration else unit
+        self.mass_profile = mass_profile
+        self.initial_position = np.asarray(initial_position, dtype=float).reshape(3)
+        self.gravity, self.gravity_k1, self.gravity_k2 = float(gravity), float(gravity_k1), float(gravity_k2)
+        self.covariance_scale = covariance_scale
+        self.sigma_p0, self.sigma_v0 = float(initial_position_sigma_m), float(initial_velocity_sigma_mps)
+        self.sigma_ba0 = float(initial_accel_bias_sigma_mps2)
+        self.sigma_bg0 = math.radians(float(gyro_bias_sigma_deg_per_s))
+        arw = imu.gyro.random_walk if gyro_noise_deg_per_rt_h is None else np.full(
+            3, math.radians(float(gyro_noise_deg_per_rt_h)) / 60.0)
+        vrw = imu.accelerometer.random_walk if accel_noise_mps_per_rt_h is None else np.full(
+            3, float(accel_noise_mps_per_rt_h) / 60.0)
+        self.q_gyro, self.q_accel = np.asarray(arw, float) ** 2, np.asarray(vrw, float) ** 2
+        self.q_gyro_bias = self._bias_walk(imu.gyro, gyro_bias_walk_deg_per_h_rt_h, math.radians(1.0) / 3600.0)
+        self.q_accel_bias = self._bias_walk(imu.accelerometer, accel_bias_walk_mps2_rt_h, 1.0)
+        self.q_descent = float(descent_accel_sigma_mps2) ** 2
+        self.descent_delay_s = float(descent_delay_s)
+        values = [self.sigma_p0, self.sigma_v0, self.sigma_ba0, self.sigma_bg0, self.q_descent, self.descent_delay_s]
+        if not all(math.isfinite(v) and v >= 0 for v in values):
+            raise ValueError("the initial sigmas, the descent noise and delay must be finite and not negative")
+        self.x = np.zeros((0, N_NOMINAL))
+        self.P = np.zeros((0, N_ERROR_STATE, N_ERROR_STATE))
+
+    @staticmethod
+    def _bias_walk(errors, given, unit) -> np.ndarray:
+        """Bias random-walk density, (unit/s)²·s: the given walk (per √h), else 2σ²/τ of the bias instability."""
+        if given is not None:
+            return np.full(3, (float(given) * unit / 60.0) ** 2)
+        q = 2.0 * errors.bias_instability ** 2 / errors.bias_correlation_time
+        return np.maximum(q, 1e-6 * (errors.random_walk ** 2))
+
+    # ------------------------------------------------------------------ running
+    def reset(self, n):
+        """Empty filters for ``n`` flights (they start at the first sample, from the alignment)."""
+        self.n = int(n)
+        self.scale = _per_flight(self.covariance_scale, self.n, "covariance_scale")
+        if np.any(~np.isfinite(self.scale) | (self.scale <= 0)):
+            raise ValueError("covariance_scale must be finite and positive")
+        self.x = np.zeros((n, N_NOMINAL))
+        self.P = np.zeros((n, N_ERROR_STATE, N_ERROR_STATE))
+        self.mode = np.full(n, MODE_INERTIAL, dtype=np.int64)
+        self.launched = np.zeros(n, dtype=bool)
+        self.falling_since = np.full(n, np.inf)
+        self._nav = np.zeros((n, 14))
+        self._accel = np.zeros((n, 3))
+        self._t_last = None
+        self._imu_last = None
+        self._last_fix_t = -math.inf
+        self._last_baro_t = -math.inf
+        self._last_mag_t = -math.inf
+        self._baro_ref_sum = np.zeros(n)
+        self._baro_ref_count = 0
+        self.z_ref = np.full(n, np.nan)
+        self.innovations: dict[str, list] = {"gps": [], "baro": [], "mag": []}
+        self._tile = lambda a: np.ascontiguousarray(np.broadcast_to(a, (n,) + np.shape(a)), dtype=float)
+        self._q = tuple(self._tile(q) for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
+        self._q_descent = np.full(n, self.q_descent)
+
+    def _start(self, al: AlignmentSolution) -> None:
+        n = self.n
+        self.x[:, 0:3] = self.initial_position
+        self.x[:, X_Q:X_Q + 4] = al.quaternion
+        self.x[:, X_BG:X_BG + 3] = al.gyro_bias * self.gyro_gain
+        p = np.zeros((n, 15, 15))
+        s = ERROR_STATE
+        p[:, s["position"], s["position"]] = np.eye(3) * self.sigma_p0 ** 2
+        p[:, s["velocity"], s["velocity"]] = np.eye(3) * self.sigma_v0 ** 2
+        p[:, s["attitude"], s["attitude"]] = al.attitude_covariance
+        p[:, s["attitude"], s["accel_bias"]] = al.attitude_accel_bias_covariance
+        p[:, s["accel_bias"], s["attitude"]] = np.transpose(al.attitude_accel_bias_covariance, (0, 2, 1))
+        gb = al.gyro_bias_variance * self.gyro_gain ** 2 + self.sigma_bg0 ** 2
+        for k in range(3):
+            p[:, 9 + k, 9 + k] = gb[:, k]
+            p[:, 12 + k, 12 + k] = self.sigma_ba0 ** 2
+        self.P = np.ascontiguousarray(p)
+
+    def _lever(self, station, offset, xcg: float) -> np.ndarray:
+        return self._tile(np.array([xcg - station, offset[0], offset[1]]))
+
+    def step(self, t, inputs):
+        """Propagate with the IMU sample, then the updates of the sensors that have a new sample."""
+        raw: ImuSample = inputs["imu"]
+        imu = ImuSample(raw.t, raw.angular_rate * self.gyro_gain, raw.specific_force * self.accel_gain)
+        mass, xcg = self.mass_profile.at(t)
+        if self._t_last is None:
+            self._start(inputs["alignment"])
+            dt = 0.0
+        else:
+            dt = t - self._t_last
+        self._t_last = t
+        self.launched |= np.linalg.norm(imu.specific_force, axis=1) > _LAUNCH_ACCEL
+        prev = imu if self._imu_last is None else self._imu_last
+        self._imu_last = imu
+        # the samples at both ends of the step, averaged (trapezoidal rule: no lag of half a sample)
+        rate = (imu.angular_rate - prev.angular_rate) / dt if dt > 0 else np.zeros_like(imu.angular_rate)
+        propagate(self.x, self.P, self.mode, 0.5 * (prev.angular_rate + imu.angular_rate), rate,
+                  0.5 * (prev.specific_force + imu.specific_force), float(dt), self._lever(self.imu.station, self.imu.offset, xcg),
+                  self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale, self._nav, self._accel)
+        self._descent_mode(t)
+        updated = False
+        gps = inputs.get("gps")
+        if gps is not None and gps.t > self._last_fix_t:
+            self._last_fix_t = gps.t
+            self._gps_update(gps, imu, xcg)
+            updated = True
+        baro = inputs.get("baro")
+        if baro is not None and baro.t > self._last_baro_t:
+            self._last_baro_t = baro.t
+            self._baro_update(baro)
+            updated = True
+        mag = inputs.get("mag")
+        if mag is not None and mag.t > self._last_mag_t and not np.all(self.launched):
+            self._last_mag_t = mag.t
+            self._mag_update(mag)
+            updated = True
+        nav = self._nav.copy()
+        if updated:
+            nav[:, 0:3] = self.x[:, 0:3]
+            c = dcm_bi_batch(self.x[:, X_Q:X_Q + 4])
+            nav[:, 3:6] = np.einsum("nij,nj->ni", c, self.x[:, 3:6])
+            nav[:, 6:10] = self.x[:, X_Q:X_Q + 4]
+            inertial = self.mode == MODE_INERTIAL
+            nav[inertial, 10:13] = imu.angular_rate[inertial] - self.x[inertial, X_BG:X_BG + 3]
+        nav[:, 13] = mass
+        return {"estimate": NavEstimate(t, nav, self.P.copy())}
+
+    def _descent_mode(self, t: float) -> None:
+        falling = self.launched & (self.x[:, 5] < 0.0) & (self.mode == MODE_INERTIAL)
+        self.falling_since = np.where(falling, np.minimum(self.falling_since, t), np.inf)
+        enter = falling & (t - self.falling_since >= self.descent_delay_s)
+        if np.any(enter):
+            # position and velocity decouple from the attitude and the biases, which the plant no longer has
+            self.P[enter, 0:6, 6:15] = 0.0
+            self.P[enter, 6:15, 0:6] = 0.0
+            self.mode[enter] = MODE_DESCENT
+
+    def _gps_update(self, fix: GpsFix, imu: ImuSample, xcg: float) -> None:
+        gps = self.gps
+        n = self.n
+        h = np.broadcast_to(gps.observation_matrix(), (n, 6, 15)).copy()
+        r = np.broadcast_to(gps.measurement_covariance(), (n, 6, 6)).copy()
+        q = self.x[:, X_Q:X_Q + 4]
+        c_ib = np.transpose(dcm_bi_batch(q), (0, 2, 1))
+        p_hat = self.x[:, 0:3].copy()
+        v_hat = self.x[:, 3:6].copy()
+        inertial = self.mode == MODE_INERTIAL
+        if gps.station is not None:
+            ra = np.array([xcg - gps.station, gps.offset[0], gps.offset[1]])
+            w = imu.angular_rate - self.x[:, X_BG:X_BG + 3]
+            lever_i = np.einsum("nij,j->ni", c_ib, ra)
+            p_hat[inertial] += lever_i[inertial]
+            v_hat[inertial] += np.einsum("nij,nj->ni", c_ib, np.cross(w, ra))[inertial]
+            rx = np.array([[0.0, -ra[2], ra[1]], [ra[2], 0.0, -ra[0]], [-ra[1], ra[0], 0.0]])
+            h[inertial, 0:3, 6:9] = -(c_ib @ rx)[inertial]
+        lat = gps.latency_s
+        if lat > 0.0:
+            a = self._accel
+            p_hat += -v_hat * lat + 0.5 * a * lat * lat
+            v_hat += -a * lat
+            h[:, 0:3, 3:6] -= np.eye(3) * lat
+        z = np.concatenate([fix.position_enu, fix.velocity_enu], axis=1)
+        resid = z - np.concatenate([p_hat, v_hat], axis=1)
+        use = np.asarray(fix.valid, dtype=bool) & np.all(np.isfinite(z), axis=1)
+        resid[~use] = 0.0
+        self.innovations["gps"].append((fix.t, update(self.x, self.P, resid, h, r, use)))
+
+    def _baro_update(self, baro: BarometerSample) -> None:
+        b = self.barometer
+        n = self.n
+        if self._baro_ref_count < b.reference_samples:
+            # the sensor zeroes on the mean pressure of its first samples: the filter's height over them
+            self._baro_ref_sum += self.x[:, 2]
+            self._baro_ref_count += 1
+            self.z_ref = self._baro_ref_sum / self._baro_ref_count
+        # the sensor's discrete first-order lag delays a steady climb by Δt e^(−Δt/τ) / (1 − e^(−Δt/τ))
+        lag = b.period * math.exp(-b.period / b.lag_s) / -math.expm1(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
+        z_lag = self.x[:, 2] - self.x[:, 5] * lag
+        geo = lambda z: EARTH_RADIUS * z / (EARTH_RADIUS + z)  # noqa: E731
+        slope = (EARTH_RADIUS / (EARTH_RADIUS + z_lag)) ** 2
+        h = np.broadcast_to(b.observation_matrix(), (n, 1, 15)).copy()
+        h[:, 0, 2] = slope
+        h[:, 0, 5] = -slope * lag
+        r = b.measurement_covariance(baro.pressure)
+        resid = (baro.altitude - (geo(z_lag) - geo(self.z_ref)))[:, None]
+        use = np.isfinite(resid[:, 0])
+        resid[~use] = 0.0
+        self.innovations["baro"].append((baro.t, update(self.x, self.P, resid, h, r, use)))
+
+    def _mag_update(self, mag: MagnetometerSample) -> None:
+        m = self.magnetometer
+        n = self.n
+        field_i = m.earth.field_enu(self.x[:, 0:3])
+        c_bi = dcm_bi_batch(self.x[:, X_Q:X_Q + 4])
+        m_hat = np.einsum("nij,nj->ni", c_bi, field_i)
+        resid = m.compensate(mag.field_body) - m_hat
+        h = m.observation_matrix(m_hat)
+        r = np.broadcast_to(m.measurement_covariance(), (n, 3, 3)).copy()
+        use = ~self.launched
+        resid[~use] = 0.0
+        self.innovations["mag"].append((mag.t, update(self.x, self.P, resid, h, r, use)))
+
+    # ------------------------------------------------------------------ after the flight
+    def metrics(self, i: int = 0) -> dict[str, float]:
+        """Mean normalised innovation squared of every aiding sensor for flight ``i`` (≈ its dimension if consistent)."""
+        out = {}
+        for key, rows in self.innovations.items():
+            vals = np.array([v[i] for _, v in rows]) if rows else np.array([])
+            vals = vals[np.isfinite(vals)]
+            if vals.size:
+                out[f"{key}_nis_mean"] = float(vals.mean())
+        return out

@@ -1,0 +1,251 @@
+"""Compiled kernels of the error-state EKF, each over the whole batch (arrays with leading axis N).
+
+Nominal state row x (16): p (ENU, m, 0:3), v (ENU, m/s, 3:6), q_IB (scalar first, 6:10), gyro bias
+b_g (rad/s, 10:13), accelerometer bias b_a (m/s², 13:16). Error state (15, the layout of
+:data:`gncsim.gnc.sensors.base.ERROR_STATE`): δp, δv, δθ (body-frame small rotation,
+q = q̂ ⊗ δq(δθ)), δb_g, δb_a. See :mod:`gncsim.gnc.navigation.ekf` for the equations.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["propagate", "update", "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
+
+X_P, X_V, X_Q, X_BG, X_BA = 0, 3, 6, 10, 13
+N_NOMINAL = 16
+#: Strapdown propagation with the IMU (pad, rail, powered and coasting flight).
+MODE_INERTIAL = 0
+#: Under the parachute: position and velocity only, velocity a random walk (the plant has no attitude there).
+MODE_DESCENT = 1
+
+
+@njit(cache=True, inline="always")
+def _dcm_ib(q0, q1, q2, q3, c):
+    """C_IB (body → ENU) of q_IB into ``c``."""
+    c[0, 0] = 1.0 - 2.0 * (q2 * q2 + q3 * q3)
+    c[1, 0] = 2.0 * (q1 * q2 + q0 * q3)
+    c[2, 0] = 2.0 * (q1 * q3 - q0 * q2)
+    c[0, 1] = 2.0 * (q1 * q2 - q0 * q3)
+    c[1, 1] = 1.0 - 2.0 * (q1 * q1 + q3 * q3)
+    c[2, 1] = 2.0 * (q2 * q3 + q0 * q1)
+    c[0, 2] = 2.0 * (q1 * q3 + q0 * q2)
+    c[1, 2] = 2.0 * (q2 * q3 - q0 * q1)
+    c[2, 2] = 1.0 - 2.0 * (q1 * q1 + q2 * q2)
+
+
+@njit(cache=True, inline="always")
+def _rotate_quat(x, i0, rx, ry, rz):
+    """x[i0:i0+4] ← x[i0:i0+4] ⊗ exp(r), normalised."""
+    a = math.sqrt(rx * rx + ry * ry + rz * rz)
+    if a > 1e-12:
+        s = math.sin(0.5 * a) / a
+    else:
+        s = 0.5
+    d0, d1, d2, d3 = math.cos(0.5 * a), rx * s, ry * s, rz * s
+    q0, q1, q2, q3 = x[i0], x[i0 + 1], x[i0 + 2], x[i0 + 3]
+    n0 = q0 * d0 - q1 * d1 - q2 * d2 - q3 * d3
+    n1 = q0 * d1 + q1 * d0 + q2 * d3 - q3 * d2
+    n2 = q0 * d2 - q1 * d3 + q2 * d0 + q3 * d1
+    n3 = q0 * d3 + q1 * d2 - q2 * d1 + q3 * d0
+    norm = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)
+    x[i0], x[i0 + 1], x[i0 + 2], x[i0 + 3] = n0 / norm, n1 / norm, n2 / norm, n3 / norm
+
+
+@njit(cache=True)
+def propagate(x, p, mode, gyro, gyro_rate, accel, dt, lever, gravity, grav_k1, grav_k2, q_gyro, q_accel, q_gyro_bias,
+              q_accel_bias, q_descent, scale, nav_out, accel_out):
+    """One strapdown step of every filter (eqs. in :mod:`gncsim.gnc.navigation.ekf`), in place.
+
+    Parameters
+    ----------
+    x : (N, 16)
+        Nominal states.
+    p : (N, 15, 15)
+        Error covariances.
+    mode : (N,) int64
+        :data:`MODE_INERTIAL` or :data:`MODE_DESCENT`.
+    gyro, accel : (N, 3)
+        The IMU sample: angular rate (rad/s) and specific force at the IMU (m/s²).
+    gyro_rate : (N, 3)
+        The angular acceleration over the step (the difference of the gyro's samples over Δt), rad/s².
+    dt : float
+        Time since the last step, s.
+    lever : (N, 3)
+        Vector from the CG to the IMU, body frame, m.
+    gravity, grav_k1, grav_k2 : float
+        g(z) = gravity (1 − k₁ z + k₂ z²), z above sea level.
+    q_gyro, q_accel, q_gyro_bias, q_accel_bias : (N, 3)
+        Spectral densities: ARW² (rad²/s), VRW² (m²/s³), bias random walks ((rad/s)²/s, (m/s²)²/s).
+    q_descent : (N,)
+        Spectral density of the acceleration under the parachute, m²/s³.
+    scale : (N,)
+        Covariance scale of every filter (multiplies the process noise).
+    nav_out : (N, 14)
+        The estimate in the plant's layout (p, v_B, q_IB, ω_B; mass left to the caller).
+    accel_out : (N, 3)
+        The estimated acceleration of the CG over the step, ENU, m/s² (zero in descent mode).
+    """
+    n = x.shape[0]
+    c = np.empty((3, 3))
+    qm = np.empty(4)
+    f_mat = np.empty((15, 15))
+    fp = np.empty((15, 15))
+    for i in range(n):
+        xi = x[i]
+        pi = p[i]
+        wx, wy, wz = gyro[i, 0] - xi[X_BG], gyro[i, 1] - xi[X_BG + 1], gyro[i, 2] - xi[X_BG + 2]
+        g = gravity * (1.0 - grav_k1 * xi[2] + grav_k2 * xi[2] * xi[2])
+        s = scale[i]
+        if mode[i] == MODE_DESCENT:
+            accel_out[i, 0], accel_out[i, 1], accel_out[i, 2] = 0.0, 0.0, 0.0
+            for k in range(3):
+                xi[k] += xi[3 + k] * dt
+            # P ← F P Fᵀ + Q with F = [[I, I dt], [0, I]] on (p, v); the rest is frozen
+            for a in range(3):
+                for b in range(15):
+                    pi[a, b] += dt * pi[3 + a, b]
+            for a in range(15):
+                for b in range(3):
+                    pi[a, b] += dt * pi[a, 3 + b]
+            qd = q_descent[i] * s
+            for k in range(3):
+                pi[k, k] += qd * dt * dt * dt / 3.0
+                pi[k, 3 + k] += qd * dt * dt / 2.0
+                pi[3 + k, k] += qd * dt * dt / 2.0
+                pi[3 + k, 3 + k] += qd * dt
+        else:
+            fx, fy, fz = accel[i, 0] - xi[X_BA], accel[i, 1] - xi[X_BA + 1], accel[i, 2] - xi[X_BA + 2]
+            # lever arm, eq. (23): f_CG = f_IMU − ω̇×r − ω×(ω×r)
+            rx, ry, rz = lever[i, 0], lever[i, 1], lever[i, 2]
+            cx, cy, cz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx
+            dwx, dwy, dwz = gyro_rate[i, 0], gyro_rate[i, 1], gyro_rate[i, 2]
+            fx -= wy * cz - wz * cy + dwy * rz - dwz * ry
+            fy -= wz * cx - wx * cz + dwz * rx - dwx * rz
+            fz -= wx * cy - wy * cx + dwx * ry - dwy * rx
+            # the specific force is rotated with the attitude at mid-step (the body may roll fast)
+            qm[0], qm[1], qm[2], qm[3] = xi[X_Q], xi[X_Q + 1], xi[X_Q + 2], xi[X_Q + 3]
+            _rotate_quat(qm, 0, 0.5 * wx * dt, 0.5 * wy * dt, 0.5 * wz * dt)
+            _dcm_ib(qm[0], qm[1], qm[2], qm[3], c)
+            ax = c[0, 0] * fx + c[0, 1] * fy + c[0, 2] * fz
+            ay = c[1, 0] * fx + c[1, 1] * fy + c[1, 2] * fz
+            az = c[2, 0] * fx + c[2, 1] * fy + c[2, 2] * fz - g
+            accel_out[i, 0], accel_out[i, 1], accel_out[i, 2] = ax, ay, az
+            xi[0] += xi[3] * dt + 0.5 * ax * dt * dt
+            xi[1] += xi[4] * dt + 0.5 * ay * dt * dt
+            xi[2] += xi[5] * dt + 0.5 * az * dt * dt
+            xi[3] += ax * dt
+            xi[4] += ay * dt
+            xi[5] += az * dt
+            # F = I + A dt: A[p,v] = I, A[v,θ] = −C_IB [f×], A[v,ba] = −C_IB, A[θ,θ] = −[ω×], A[θ,bg] = −I
+            for a in range(15):
+                for b in range(15):
+                    f_mat[a, b] = 0.0
+                f_mat[a, a] = 1.0
+            for k in range(3):
+                f_mat[k, 3 + k] = dt
+            for a in range(3):
+                # −C [f×] column by column: [f×] = [[0,−fz,fy],[fz,0,−fx],[−fy,fx,0]]
+                f_mat[3 + a, 6] = -(c[a, 1] * fz - c[a, 2] * fy) * dt
+                f_mat[3 + a, 7] = -(-c[a, 0] * fz + c[a, 2] * fx) * dt
+                f_mat[3 + a, 8] = -(c[a, 0] * fy - c[a, 1] * fx) * dt
+                for b in range(3):
+                    f_mat[3 + a, 12 + b] = -c[a, b] * dt
+                f_mat[6 + a, 9 + a] = -dt
+            f_mat[6, 7], f_mat[6, 8] = wz * dt, -wy * dt
+            f_mat[7, 6], f_mat[7, 8] = -wz * dt, wx * dt
+            f_mat[8, 6], f_mat[8, 7] = wy * dt, -wx * dt
+            # P ← F P Fᵀ
+            for a in range(15):
+                for b in range(15):
+                    acc = 0.0
+                    for k in range(15):
+                        fk = f_mat[a, k]
+                        if fk != 0.0:
+                            acc += fk * pi[k, b]
+                    fp[a, b] = acc
+            for a in range(15):
+                for b in range(a, 15):
+                    acc = 0.0
+                    for k in range(15):
+                        fk = f_mat[b, k]
+                        if fk != 0.0:
+                            acc += fp[a, k] * fk
+                    pi[a, b] = acc
+                    pi[b, a] = acc
+            # Q: velocity noise C diag(VRW²) Cᵀ dt, attitude ARW² dt, bias walks
+            for a in range(3):
+                for b in range(3):
+                    qv = 0.0
+                    for k in range(3):
+                        qv += c[a, k] * q_accel[i, k] * c[b, k]
+                    pi[3 + a, 3 + b] += qv * dt * s
+                pi[6 + a, 6 + a] += q_gyro[i, a] * dt * s
+                pi[9 + a, 9 + a] += q_gyro_bias[i, a] * dt * s
+                pi[12 + a, 12 + a] += q_accel_bias[i, a] * dt * s
+            _rotate_quat(xi, X_Q, wx * dt, wy * dt, wz * dt)
+        # the estimate in the plant's layout
+        out = nav_out[i]
+        _dcm_ib(xi[X_Q], xi[X_Q + 1], xi[X_Q + 2], xi[X_Q + 3], c)
+        for k in range(3):
+            out[k] = xi[k]
+            out[3 + k] = c[0, k] * xi[3] + c[1, k] * xi[4] + c[2, k] * xi[5]
+        for k in range(4):
+            out[6 + k] = xi[X_Q + k]
+        if mode[i] == MODE_DESCENT:
+            out[10], out[11], out[12] = 0.0, 0.0, 0.0
+        else:
+            out[10], out[11], out[12] = wx, wy, wz
+
+
+@njit(cache=True)
+def update(x, p, residual, h, r, use):
+    """A measurement update of every filter with ``use[i]``, Joseph form, then the error injected and reset.
+
+    Parameters
+    ----------
+    x : (N, 16)
+        Nominal states, corrected in place.
+    p : (N, 15, 15)
+        Covariances, updated in place.
+    residual : (N, m)
+        z − h(x̂).
+    h : (N, m, 15)
+        Observation matrices.
+    r : (N, m, m)
+        Measurement covariances.
+    use : (N,) bool
+        Flights whose measurement is valid.
+
+    Returns
+    -------
+    ndarray (N,)
+        The normalised innovation squared νᵀ S⁻¹ ν of every flight (NaN where not used).
+    """
+    n, m = residual.shape
+    nis = np.full(n, np.nan)
+    for i in range(n):
+        if not use[i]:
+            continue
+        pi = p[i]
+        hi = h[i]
+        ph = pi @ hi.T                      # (15, m)
+        s = hi @ ph + r[i]
+        s_inv = np.linalg.inv(s)
+        k = ph @ s_inv                      # (15, m)
+        nu = residual[i]
+        nis[i] = nu @ s_inv @ nu
+        dx = k @ nu
+        ikh = np.eye(15) - k @ hi
+        pn = ikh @ pi @ ikh.T + k @ r[i] @ k.T
+        pi[:, :] = 0.5 * (pn + pn.T)
+        xi = x[i]
+        for a in range(6):
+            xi[a] += dx[a]
+        _rotate_quat(xi, X_Q, dx[6], dx[7], dx[8])
+        for a in range(6):
+            xi[X_BG + a] += dx[9 + a]
+    return nis
