@@ -465,7 +465,8 @@ def _ekf_blocks(loaded: LoadedRocket, model: FlightModel, sensors: list) -> list
         align = PadAlignment("alignment", 1.0, imu=imu, magnetometer=by_type[Magnetometer], pad_time_s=nav.pad_time_s,
                              accel_bias_sigma=nav.initial_accel_bias_sigma_mps2,
                              magnetic_disturbance_sigma_nT=nav.magnetic_disturbance_sigma_nT,
-                             heading_sigma_deg=nav.heading_sigma_deg, nominal_attitude=nominal_q)
+                             heading_sigma_deg=nav.heading_sigma_deg, nominal_attitude=nominal_q,
+                             barometer=by_type[Barometer])
         profile = MassProfile(rocket.motor.time, rocket.motor.thrust, rocket.mass.wet_mass, rocket.mass.dry_mass,
                               rocket.mass.wet_cg, rocket.mass.dry_cg, rocket.ignition_time)
         ekf = ErrorStateEkf("navigation", imu.rate_hz, imu=imu, gps=by_type[Gps], barometer=by_type[Barometer],

@@ -29,7 +29,8 @@ with e_f the accelerometer's bias (unknown, prior ``accel_bias_sigma``) plus its
 and e_m the compensated field's averaged noise plus an uncompensated disturbance
 (``magnetic_disturbance_sigma_nT``). Since the same bias tilts the levelling, the alignment
 also gives the correlation of δθ with the accelerometer-bias error, J_f P_ba, which the filter
-starts with. The gyro bias is the average of the gyro at rest (σ = ARW/√T_pad).
+starts with. The gyro bias is the average of the gyro at rest (σ = ARW/√T_pad). The barometer's pressure
+averaged on the pad is the filter's altimeter zero (the pad is the ENU origin, whose height is known).
 """
 
 from __future__ import annotations
@@ -75,6 +76,8 @@ class AlignmentSolution(Message):
         Averaged compensated magnetometer (eq. (26)), nT (NaN without a magnetometer).
     samples : int
         IMU samples averaged (pad time × IMU rate).
+    pressure : ndarray (N,) or None
+        Averaged barometer pressure on the pad, Pa (the filter's altimeter zero; None without a barometer).
     """
 
     quaternion: np.ndarray
@@ -85,6 +88,7 @@ class AlignmentSolution(Message):
     specific_force: np.ndarray
     field_body: np.ndarray
     samples: int = 0
+    pressure: np.ndarray | None = None
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -167,6 +171,7 @@ def pad_average(sensor, truth: PlantTruth, samples: int, port: str):
     by √K and no output quantum; its other errors are those of the sensor. Sensors other than the
     built-in IMU and magnetometer are sampled K times and averaged.
     """
+    from ..sensors.barometer import Barometer
     from ..sensors.imu import Imu
     from ..sensors.magnetometer import Magnetometer
 
@@ -184,6 +189,10 @@ def pad_average(sensor, truth: PlantTruth, samples: int, port: str):
     elif isinstance(sensor, Magnetometer):
         pad.sigma = sensor.sigma * shrink
         pad.resolution = 0.0
+        k_draw = 1
+    elif isinstance(sensor, Barometer):
+        pad.noise_pa = sensor.noise_pa * shrink
+        pad.resolution_pa = 0.0
         k_draw = 1
     else:
         k_draw = k
@@ -219,6 +228,8 @@ class PadAlignment(Block):
         σ of the field the compensation leaves (disturbances, calibration residuals), per axis, nT.
     heading_sigma_deg : float
         σ of the heading taken from ``nominal_attitude`` when there is no magnetometer, degrees.
+    barometer : Barometer, optional
+        The barometer: its pressure averaged on the pad is the filter's altimeter zero.
     nominal_attitude : array_like (4,), optional
         The launch attitude q_IB the rocket file declares (rail elevation and azimuth).
     """
@@ -229,9 +240,9 @@ class PadAlignment(Block):
 
     def __init__(self, name: str = "alignment", rate_hz: float = 1.0, *, imu, magnetometer=None,
                  pad_time_s: float = 30.0, accel_bias_sigma: float = 0.1, magnetic_disturbance_sigma_nT: float = 100.0,
-                 heading_sigma_deg: float = 5.0, nominal_attitude=None, sources=None):
+                 heading_sigma_deg: float = 5.0, nominal_attitude=None, barometer=None, sources=None):
         super().__init__(name, rate_hz, sources)
-        self.imu, self.magnetometer = imu, magnetometer
+        self.imu, self.magnetometer, self.barometer = imu, magnetometer, barometer
         self.pad_time_s = float(pad_time_s)
         self.accel_bias_sigma = float(accel_bias_sigma)
         self.magnetic_disturbance_sigma_nT = float(magnetic_disturbance_sigma_nT)
@@ -288,7 +299,12 @@ class PadAlignment(Block):
             up = _unit(f)
             p_tt = p_tt + self.heading_sigma ** 2 * up[:, :, None] * up[:, None, :]
         gyro_var = np.broadcast_to(gyro.white_sigma(self.imu.period) ** 2 / k, (n, 3)).copy()
-        return AlignmentSolution(0.0, quat_from_dcm_bi_batch(c), p_tt, p_tb, w.copy(), gyro_var, f.copy(), m, k)
+        pressure = None
+        if self.barometer is not None:
+            kb = max(int(round(self.pad_time_s * self.barometer.rate_hz)), 1)
+            pressure = pad_average(self.barometer, truth, kb, "baro")[0].pressure.copy()
+        return AlignmentSolution(0.0, quat_from_dcm_bi_batch(c), p_tt, p_tb, w.copy(), gyro_var, f.copy(), m, k,
+                                 pressure)
 
     def step(self, t, inputs):
         """At the first sample, the alignment; afterwards the same solution again."""

@@ -5,17 +5,21 @@ m/s), attitude q_IB (scalar first), gyro bias b_g (rad/s) and accelerometer bias
 Error state (15, :data:`gncsim.gnc.sensors.base.ERROR_STATE`): δx = (δp, δv, δθ, δb_g, δb_a), the
 attitude error a small rotation of the body frame, q = q̂ ⊗ δq(δθ).
 
-Propagation with every IMU sample (ω̃, f̃, the average of the samples at both ends of the step, and
-divided by the IMU's calibrated 1 + SF), over Δt since the last one:
+Propagation with every IMU sample (ω̃, f̃, divided by the IMU's calibrated 1 + SF), over Δt = t₁ − t₀
+since the last one (ω̂ the average of the gyro samples at both ends, each specific force rotated with
+the attitude of its instant):
 
     ω̂ = ω̃ − b̂_g,   f̂ = f̃ − b̂_a − ω̂̇ × r − ω̂ × (ω̂ × r)    (the IMU's lever arm r from the CG, eq. (23);
                                                    ω̂̇ the difference of two gyro samples over Δt)
-    p ← p + v Δt + ½ a Δt²,  v ← v + a Δt,  a = Ĉ_IB f̂ + (0, 0, −g(z))
-    q ← q ⊗ exp(ω̂ Δt)
+    p ← p + v Δt + ½ a Δt²,  v ← v + a Δt,  a = ½ (Ĉ_IB(t₀) f̂(t₀) + Ĉ_IB(t₁) f̂(t₁)) + (0, 0, −g(z))
+    q ← q ⊗ exp(ω̂ Δt + (Δt³/12) ω̂ × ω̂̇)                  (with the coning term of a linearly varying rate)
     δẋ = A δx + w:  δṗ = δv,  δv̇ = −Ĉ_IB [f̂×] δθ − Ĉ_IB δb_a,  δθ̇ = −[ω̂×] δθ − δb_g,  δḃ = 0
-    P ← F P Fᵀ + Q Δt,  F = I + A Δt,  Q = s · diag(Ĉ VRW² Ĉᵀ, ARW², q_bg, q_ba)
+    P ← F P Fᵀ + s Q,  F = I + A Δt,  Q = diag(Ĉ (VRW² Δt + (Δf Δt)²/12) Ĉᵀ, ARW² Δt + (Δω Δt)²/12, q_bg Δt, q_ba Δt)
 
-with s the covariance scale (a number or one per flight), the ARW and VRW the IMU's own by default,
+with s the covariance scale (a number or one per flight), the ARW and VRW the IMU's own by default, Δf and
+Δω the changes between the two samples (the trapezoid's sampling error: a change at an unknown instant of
+the step, uniform, has the variance (Δ Δt)²/12; it also counts the white noise of the two samples, which
+adds VRW²Δt/6 and ARW²Δt/6: a 17 % margin),
 and q_b = 2σ_b²/τ from the IMU's bias instability (or a floor). Under the parachute the plant has no
 attitude (3-DOF descent): the filter then drops the IMU and keeps position and velocity, the velocity a
 random walk of density ``descent_accel_sigma``² (descent mode, entered when the estimated vertical speed
@@ -26,9 +30,11 @@ Updates (Joseph form), each with the sensor's own R and H (:meth:`measurement_co
 
 * GPS (position and velocity, when ``valid``): the antenna at r_a from the CG, the fix ``latency_s`` old,
   h = p̂ + Ĉ_IB r_a − v̂ L + ½ â L², v̂ + Ĉ_IB(ω̂ × r_a) − â L; H adds −Ĉ_IB [r_a×] on δθ and −L on δv.
-* Barometer altitude: h = H(ẑ − v̂_z τ) − H(z_ref), H(z) = R_E z/(R_E + z) the geopotential height the
-  pressure altitude measures, τ = Δt e^(−Δt/T)/(1 − e^(−Δt/T)) the delay of a steady climb through the
-  sensor's lag of time constant T sampled every Δt, z_ref the height over the sensor's reference samples.
+* Barometer: the height above the pad from the pressure, h_p(p) − h_p(p_pad), with p_pad the pressure
+  averaged on the pad (the alignment's; a constant bias cancels), against y − H(z₀): H(z) = R_E z/(R_E + z) the
+  geopotential height the pressure altitude measures, z₀ the pad, and y the sensor's discrete first-order lag
+  (time constant T, sampled every Δt, β = e^(−Δt/T)) run on the predicted H(ẑ), y ← βy + (1 − β)H(ẑ);
+  H of the update: the delay τ = Δt β/(1 − β), ∂h/∂z = H'(ẑ), ∂h/∂v_z = −H'(ẑ) τ.
 * Magnetometer (compensated, eq. (26)), on the pad only (before launch is detected).
 
 The filter starts from :class:`~gncsim.gnc.navigation.alignment.PadAlignment` (attitude, its covariance and
@@ -43,6 +49,7 @@ import numpy as np
 
 from ..blocks import Block
 from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, NavEstimate
+from ..sensors.barometer import pressure_altitude
 from ..sensors.base import ERROR_STATE, N_ERROR_STATE, dcm_bi_batch
 from .alignment import AlignmentSolution
 from .kernels import MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, propagate, update
@@ -112,8 +119,8 @@ class ErrorStateEkf(Block):
         Aiding sensors; each is used with its own R and H.
     mass_profile : MassProfile
         Nominal mass and CG against time (the estimate's mass; the IMU's and antenna's lever arms).
-    initial_position : array_like (3,)
-        The launch point's CG position, ENU, m (z above sea level).
+    initial_position : array_like (3,) or (N, 3)
+        The launch point's CG position, ENU, m (z above sea level): the filter's start and the altimeter's zero.
     gravity, gravity_k1, gravity_k2 : float
         g(z) = gravity (1 − k₁ z + k₂ z²), z above sea level.
     covariance_scale : float or array_like (N,)
@@ -166,7 +173,7 @@ class ErrorStateEkf(Block):
         self.gyro_gain = 1.0 / (1.0 + imu.gyro.scale_factor) if self.apply_calibration else unit
         self.accel_gain = 1.0 / (1.0 + imu.accelerometer.scale_factor) if self.apply_calibration else unit
         self.mass_profile = mass_profile
-        self.initial_position = np.asarray(initial_position, dtype=float).reshape(3)
+        self.initial_position = np.asarray(initial_position, dtype=float)
         self.gravity, self.gravity_k1, self.gravity_k2 = float(gravity), float(gravity_k1), float(gravity_k2)
         self.covariance_scale = covariance_scale
         self.sigma_p0, self.sigma_v0 = float(initial_position_sigma_m), float(initial_velocity_sigma_mps)
@@ -214,9 +221,8 @@ class ErrorStateEkf(Block):
         self._last_fix_t = -math.inf
         self._last_baro_t = -math.inf
         self._last_mag_t = -math.inf
-        self._baro_ref_sum = np.zeros(n)
-        self._baro_ref_count = 0
-        self.z_ref = np.full(n, np.nan)
+        self.pad_pressure = np.full(n, np.nan)
+        self._baro_lagged = None
         self.innovations: dict[str, list] = {"gps": [], "baro": [], "mag": []}
         self._tile = lambda a: np.ascontiguousarray(np.broadcast_to(a, (n,) + np.shape(a)), dtype=float)
         self._q = tuple(self._tile(q) for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
@@ -225,6 +231,7 @@ class ErrorStateEkf(Block):
     def _start(self, al: AlignmentSolution) -> None:
         n = self.n
         self.x[:, 0:3] = self.initial_position
+        self._z0 = self.x[:, 2].copy()
         self.x[:, X_Q:X_Q + 4] = al.quaternion
         self.x[:, X_BG:X_BG + 3] = al.gyro_bias * self.gyro_gain
         p = np.zeros((n, 15, 15))
@@ -239,6 +246,8 @@ class ErrorStateEkf(Block):
             p[:, 9 + k, 9 + k] = gb[:, k]
             p[:, 12 + k, 12 + k] = self.sigma_ba0 ** 2
         self.P = np.ascontiguousarray(p)
+        if al.pressure is not None:
+            self.pad_pressure = np.asarray(al.pressure, dtype=float).copy()
 
     def _lever(self, station, offset, xcg: float) -> np.ndarray:
         return self._tile(np.array([xcg - station, offset[0], offset[1]]))
@@ -260,7 +269,7 @@ class ErrorStateEkf(Block):
         # the samples at both ends of the step, averaged (trapezoidal rule: no lag of half a sample)
         rate = (imu.angular_rate - prev.angular_rate) / dt if dt > 0 else np.zeros_like(imu.angular_rate)
         propagate(self.x, self.P, self.mode, 0.5 * (prev.angular_rate + imu.angular_rate), rate,
-                  0.5 * (prev.specific_force + imu.specific_force), float(dt), self._lever(self.imu.station, self.imu.offset, xcg),
+                  prev.specific_force, imu.specific_force, float(dt), self._lever(self.imu.station, self.imu.offset, xcg),
                   self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale, self._nav, self._accel)
         self._descent_mode(t)
         updated = False
@@ -333,21 +342,24 @@ class ErrorStateEkf(Block):
     def _baro_update(self, baro: BarometerSample) -> None:
         b = self.barometer
         n = self.n
-        if self._baro_ref_count < b.reference_samples:
-            # the sensor zeroes on the mean pressure of its first samples: the filter's height over them
-            self._baro_ref_sum += self.x[:, 2]
-            self._baro_ref_count += 1
-            self.z_ref = self._baro_ref_sum / self._baro_ref_count
-        # the sensor's discrete first-order lag delays a steady climb by Δt e^(−Δt/τ) / (1 − e^(−Δt/τ))
-        lag = b.period * math.exp(-b.period / b.lag_s) / -math.expm1(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
-        z_lag = self.x[:, 2] - self.x[:, 5] * lag
+        # the sensor's discrete first-order lag, y ← βy + (1 − β)x with β = e^(−Δt/T) at every sample, run on
+        # the predicted height; against the current state it is a delay τ = Δt β/(1 − β) of the height
+        beta = math.exp(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
+        lag = b.period * beta / (1.0 - beta)
         geo = lambda z: EARTH_RADIUS * z / (EARTH_RADIUS + z)  # noqa: E731
-        slope = (EARTH_RADIUS / (EARTH_RADIUS + z_lag)) ** 2
+        predicted = geo(self.x[:, 2])
+        if self._baro_lagged is None:
+            self._baro_lagged = predicted.copy()
+        else:
+            self._baro_lagged = beta * self._baro_lagged + (1.0 - beta) * predicted
+        slope = (EARTH_RADIUS / (EARTH_RADIUS + self.x[:, 2])) ** 2
         h = np.broadcast_to(b.observation_matrix(), (n, 1, 15)).copy()
         h[:, 0, 2] = slope
         h[:, 0, 5] = -slope * lag
         r = b.measurement_covariance(baro.pressure)
-        resid = (baro.altitude - (geo(z_lag) - geo(self.z_ref)))[:, None]
+        # height above the pad from pressure, zeroed on the pad's average (a constant bias cancels)
+        measured = pressure_altitude(baro.pressure) - pressure_altitude(self.pad_pressure)
+        resid = (measured - (self._baro_lagged - geo(self._z0)))[:, None]
         use = np.isfinite(resid[:, 0])
         resid[~use] = 0.0
         self.innovations["baro"].append((baro.t, update(self.x, self.P, resid, h, r, use)))

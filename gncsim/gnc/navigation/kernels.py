@@ -56,7 +56,7 @@ def _rotate_quat(x, i0, rx, ry, rz):
 
 
 @njit(cache=True)
-def propagate(x, p, mode, gyro, gyro_rate, accel, dt, lever, gravity, grav_k1, grav_k2, q_gyro, q_accel, q_gyro_bias,
+def propagate(x, p, mode, gyro, gyro_rate, accel_start, accel, dt, lever, gravity, grav_k1, grav_k2, q_gyro, q_accel, q_gyro_bias,
               q_accel_bias, q_descent, scale, nav_out, accel_out):
     """One strapdown step of every filter (eqs. in :mod:`gncsim.gnc.navigation.ekf`), in place.
 
@@ -68,8 +68,10 @@ def propagate(x, p, mode, gyro, gyro_rate, accel, dt, lever, gravity, grav_k1, g
         Error covariances.
     mode : (N,) int64
         :data:`MODE_INERTIAL` or :data:`MODE_DESCENT`.
-    gyro, accel : (N, 3)
-        The IMU sample: angular rate (rad/s) and specific force at the IMU (m/s²).
+    gyro : (N, 3)
+        Angular rate over the step (the average of the samples at its ends), rad/s.
+    accel_start, accel : (N, 3)
+        Specific force at the IMU at the start and at the end of the step, m/s².
     gyro_rate : (N, 3)
         The angular acceleration over the step (the difference of the gyro's samples over Δt), rad/s².
     dt : float
@@ -87,7 +89,7 @@ def propagate(x, p, mode, gyro, gyro_rate, accel, dt, lever, gravity, grav_k1, g
     nav_out : (N, 14)
         The estimate in the plant's layout (p, v_B, q_IB, ω_B; mass left to the caller).
     accel_out : (N, 3)
-        The estimated acceleration of the CG over the step, ENU, m/s² (zero in descent mode).
+        The estimated acceleration of the CG at the end of the step, ENU, m/s² (zero in descent mode).
     """
     n = x.shape[0]
     c = np.empty((3, 3))
@@ -118,22 +120,35 @@ def propagate(x, p, mode, gyro, gyro_rate, accel, dt, lever, gravity, grav_k1, g
                 pi[3 + k, k] += qd * dt * dt / 2.0
                 pi[3 + k, 3 + k] += qd * dt
         else:
-            fx, fy, fz = accel[i, 0] - xi[X_BA], accel[i, 1] - xi[X_BA + 1], accel[i, 2] - xi[X_BA + 2]
-            # lever arm, eq. (23): f_CG = f_IMU − ω̇×r − ω×(ω×r)
+            # lever arm, eq. (23): f_CG = f_IMU − ω̇×r − ω×(ω×r), the same at both ends of the step
             rx, ry, rz = lever[i, 0], lever[i, 1], lever[i, 2]
             cx, cy, cz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx
             dwx, dwy, dwz = gyro_rate[i, 0], gyro_rate[i, 1], gyro_rate[i, 2]
-            fx -= wy * cz - wz * cy + dwy * rz - dwz * ry
-            fy -= wz * cx - wx * cz + dwz * rx - dwx * rz
-            fz -= wx * cy - wy * cx + dwx * ry - dwy * rx
-            # the specific force is rotated with the attitude at mid-step (the body may roll fast)
+            lx = wy * cz - wz * cy + dwy * rz - dwz * ry + xi[X_BA]
+            ly = wz * cx - wx * cz + dwz * rx - dwx * rz + xi[X_BA + 1]
+            lz = wx * cy - wy * cx + dwx * ry - dwy * rx + xi[X_BA + 2]
+            f0x, f0y, f0z = accel_start[i, 0] - lx, accel_start[i, 1] - ly, accel_start[i, 2] - lz
+            fx, fy, fz = accel[i, 0] - lx, accel[i, 1] - ly, accel[i, 2] - lz
+            # a = ½ (C(t₀) f(t₀) + C(t₁) f(t₁)) + g: each sample rotated with its own attitude (the body may roll
+            # fast); the error dynamics use the mid-step attitude and the mean specific force
+            _dcm_ib(xi[X_Q], xi[X_Q + 1], xi[X_Q + 2], xi[X_Q + 3], c)
+            ax = c[0, 0] * f0x + c[0, 1] * f0y + c[0, 2] * f0z
+            ay = c[1, 0] * f0x + c[1, 1] * f0y + c[1, 2] * f0z
+            az = c[2, 0] * f0x + c[2, 1] * f0y + c[2, 2] * f0z
+            qm[0], qm[1], qm[2], qm[3] = xi[X_Q], xi[X_Q + 1], xi[X_Q + 2], xi[X_Q + 3]
+            _rotate_quat(qm, 0, wx * dt, wy * dt, wz * dt)
+            _dcm_ib(qm[0], qm[1], qm[2], qm[3], c)
+            e0 = c[0, 0] * fx + c[0, 1] * fy + c[0, 2] * fz
+            e1 = c[1, 0] * fx + c[1, 1] * fy + c[1, 2] * fz
+            e2 = c[2, 0] * fx + c[2, 1] * fy + c[2, 2] * fz - g
+            accel_out[i, 0], accel_out[i, 1], accel_out[i, 2] = e0, e1, e2
+            ax = 0.5 * (ax + e0)
+            ay = 0.5 * (ay + e1)
+            az = 0.5 * (az - g + e2)
+            fx, fy, fz = 0.5 * (f0x + fx), 0.5 * (f0y + fy), 0.5 * (f0z + fz)
             qm[0], qm[1], qm[2], qm[3] = xi[X_Q], xi[X_Q + 1], xi[X_Q + 2], xi[X_Q + 3]
             _rotate_quat(qm, 0, 0.5 * wx * dt, 0.5 * wy * dt, 0.5 * wz * dt)
             _dcm_ib(qm[0], qm[1], qm[2], qm[3], c)
-            ax = c[0, 0] * fx + c[0, 1] * fy + c[0, 2] * fz
-            ay = c[1, 0] * fx + c[1, 1] * fy + c[1, 2] * fz
-            az = c[2, 0] * fx + c[2, 1] * fy + c[2, 2] * fz - g
-            accel_out[i, 0], accel_out[i, 1], accel_out[i, 2] = ax, ay, az
             xi[0] += xi[3] * dt + 0.5 * ax * dt * dt
             xi[1] += xi[4] * dt + 0.5 * ay * dt * dt
             xi[2] += xi[5] * dt + 0.5 * az * dt * dt
@@ -176,17 +191,28 @@ def propagate(x, p, mode, gyro, gyro_rate, accel, dt, lever, gravity, grav_k1, g
                             acc += fp[a, k] * fk
                     pi[a, b] = acc
                     pi[b, a] = acc
-            # Q: velocity noise C diag(VRW²) Cᵀ dt, attitude ARW² dt, bias walks
+            # Q: velocity noise C diag(VRW² dt + (Δf Δt)²/12) Cᵀ, attitude ARW² dt + (Δω Δt)²/12, bias walks; the
+            # (Δ Δt)²/12 terms are the sampling error of the trapezoid: a change between two samples at an unknown
+            # (uniform) instant of the step
+            d0 = (accel[i, 0] - accel_start[i, 0]) * dt
+            d1 = (accel[i, 1] - accel_start[i, 1]) * dt
+            d2 = (accel[i, 2] - accel_start[i, 2]) * dt
+            qs0 = (q_accel[i, 0] * dt + d0 * d0 / 12.0) * s
+            qs1 = (q_accel[i, 1] * dt + d1 * d1 / 12.0) * s
+            qs2 = (q_accel[i, 2] * dt + d2 * d2 / 12.0) * s
             for a in range(3):
                 for b in range(3):
-                    qv = 0.0
-                    for k in range(3):
-                        qv += c[a, k] * q_accel[i, k] * c[b, k]
-                    pi[3 + a, 3 + b] += qv * dt * s
-                pi[6 + a, 6 + a] += q_gyro[i, a] * dt * s
+                    pi[3 + a, 3 + b] += c[a, 0] * qs0 * c[b, 0] + c[a, 1] * qs1 * c[b, 1] + c[a, 2] * qs2 * c[b, 2]
+                dw = gyro_rate[i, a] * dt * dt
+                pi[6 + a, 6 + a] += (q_gyro[i, a] * dt + dw * dw / 12.0) * s
                 pi[9 + a, 9 + a] += q_gyro_bias[i, a] * dt * s
                 pi[12 + a, 12 + a] += q_accel_bias[i, a] * dt * s
-            _rotate_quat(xi, X_Q, wx * dt, wy * dt, wz * dt)
+            # rotation over the step, with the coning term of a rate varying linearly between the samples:
+            # φ = ω̄Δt + (Δt²/12) ω₀ × ω₁ = ω̄Δt + (Δt³/12) ω̄ × ω̇
+            k3 = dt * dt * dt / 12.0
+            dwx, dwy, dwz = gyro_rate[i, 0], gyro_rate[i, 1], gyro_rate[i, 2]
+            _rotate_quat(xi, X_Q, wx * dt + k3 * (wy * dwz - wz * dwy), wy * dt + k3 * (wz * dwx - wx * dwz),
+                         wz * dt + k3 * (wx * dwy - wy * dwx))
         # the estimate in the plant's layout
         out = nav_out[i]
         _dcm_ib(xi[X_Q], xi[X_Q + 1], xi[X_Q + 2], xi[X_Q + 3], c)
