@@ -444,8 +444,10 @@ def build_sensing(loaded: LoadedRocket, model: FlightModel, seeds=None) -> list:
 
 
 def _ekf_blocks(loaded: LoadedRocket, model: FlightModel, sensors: list) -> list:
-    """The pad alignment and the error-state EKF of ``navigation: {type: ekf}``, wired to the built sensors."""
+    """The pad alignment, the error-state EKF of ``navigation: {type: ekf}`` wired to the built sensors, and the
+    monitor of its error at apogee and landing (:class:`~gncsim.gnc.navigation.monitor.NavigationErrorMonitor`)."""
     from .gnc.navigation import ErrorStateEkf, MassProfile, PadAlignment
+    from .gnc.navigation.monitor import NavigationErrorMonitor
     from .gnc.sensors import Barometer, Gps, Imu, Magnetometer
 
     nav = loaded.config.navigation
@@ -476,7 +478,7 @@ def _ekf_blocks(loaded: LoadedRocket, model: FlightModel, sensors: list) -> list
                             **{f: getattr(nav, f) for f in EKF_TUNING})
     except ValueError as exc:
         raise _block_error(loaded, exc, nav, "navigation") from None
-    return [align, ekf]
+    return [align, ekf, NavigationErrorMonitor("navigation_error", imu.rate_hz)]
 
 
 #: ``navigation:`` fields passed to :class:`~gncsim.gnc.navigation.ErrorStateEkf` as they are.

@@ -72,7 +72,11 @@ def fly(
         _fail_input(loaded.error(str(exc), section))
     summary = result.summary()
     if software is not None:  # control effort, peak deflection and rate, saturation time, per actuator
-        summary["actuators"] = {b.name: b.metrics(0) for b in software.blocks if hasattr(b, "metrics")}
+        summary["actuators"] = {b.name: b.metrics(0) for b in software.blocks
+                                if hasattr(b, "metrics") and getattr(b, "kind", "") == "actuator"}
+        # navigation error at apogee and landing, alignment error, innovations (contract C1)
+        summary["navigation"] = {b.name: b.metrics(0) for b in software.blocks
+                                 if hasattr(b, "metrics") and getattr(b, "kind", "") != "actuator"}
     written = []
     if folder is not None:
         try:
@@ -89,10 +93,21 @@ def fly(
 
                     (stage / "summary.json").write_text(dumps(summary, indent=2) + "\n")
                     written.append(stage / "summary.json")
+                tables = {}
+                if software is not None and software.records and (not no_log or plots):
+                    from .flight.software_log import software_tables, write_software_tables
+
+                    tables = software_tables(software.records)  # one table per block, contract C2
+                    if not no_log:
+                        written.extend(write_software_tables(tables, stage))
                 if plots:
                     from .analysis.plots import plot_flight
 
                     written.extend(plot_flight(result.flight_log(), stage, title=model.rocket.name))
+                    if tables:
+                        from .analysis.software_plots import plot_software
+
+                        written.extend(plot_software(software, tables, stage, title=model.rocket.name))
                 if kml:
                     from .report.kml import write_flight_kml
 

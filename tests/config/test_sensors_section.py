@@ -84,7 +84,7 @@ def test_the_example_builds_every_sensor_with_its_values(tmp_path):
     model = build_model(loaded)
     sw = build_flight_software(loaded, model)
     blocks = {b.name: b for b in sw.blocks}
-    assert list(blocks) == ["imu", "barometer", "gps", "magnetometer", "alignment", "navigation"]
+    assert list(blocks) == ["imu", "barometer", "gps", "magnetometer", "alignment", "navigation", "navigation_error"]
     imu = blocks["imu"]
     assert imu.accelerometer.random_walk.tolist() == pytest.approx([0.033 / 60, 0.039 / 60, 0.039 / 60])
     assert imu.accelerometer.bias.tolist() == [0.05] * 3 and imu.station == 1.0

@@ -21,9 +21,11 @@ with s the covariance scale (a number or one per flight), the ARW and VRW the IM
 the step, uniform, has the variance (Δ Δt)²/12; it also counts the white noise of the two samples, which
 adds VRW²Δt/6 and ARW²Δt/6: a 17 % margin),
 and q_b = 2σ_b²/τ from the IMU's bias instability (or a floor). Under the parachute the plant has no
-attitude (3-DOF descent): the filter then drops the IMU and keeps position and velocity, the velocity a
-random walk of density ``descent_accel_sigma``² (descent mode, entered when the estimated vertical speed
-has been negative for ``descent_delay_s``; the parachute opens at apogee plus its delay).
+attitude (3-DOF descent): the filter then drops the accelerometer and keeps position and velocity, the
+velocity a random walk of density ``descent_accel_sigma``², widened at each step by ((|f̃| − g) Δt)²/3 per
+axis (a canopy opening); the attitude is only integrated with the gyro, and no longer corrected (descent
+mode, entered when the estimated vertical speed has been negative for ``descent_delay_s``; the parachute
+opens at apogee plus its delay).
 
 Updates (Joseph form), each with the sensor's own R and H (:meth:`measurement_covariance`,
 :meth:`observation_matrix` of the sensor blocks):
@@ -44,17 +46,18 @@ correlation with the accelerometer bias, gyro bias), at the launch point at rest
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..blocks import Block
-from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, NavEstimate
+from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, Message, NavEstimate
 from ..sensors.barometer import pressure_altitude
 from ..sensors.base import ERROR_STATE, N_ERROR_STATE, dcm_bi_batch
 from .alignment import AlignmentSolution
 from .kernels import MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, propagate, update
 
-__all__ = ["ErrorStateEkf", "MassProfile", "EARTH_RADIUS"]
+__all__ = ["ErrorStateEkf", "EkfState", "MassProfile", "EARTH_RADIUS"]
 
 EARTH_RADIUS = 6_356_766.0
 """Earth radius of the standard atmosphere's geopotential height, m."""
@@ -69,6 +72,25 @@ def _per_flight(value, n: int, what: str) -> np.ndarray:
     if a.shape != (n,):
         raise ValueError(f"{what} has {a.size} values for a batch of {n} flights")
     return a.copy()
+
+
+@dataclass(frozen=True)
+class EkfState(Message):
+    """What the filter estimates beyond the navigation solution (logged; controllers need not read it).
+
+    Attributes
+    ----------
+    gyro_bias : ndarray (N, 3)
+        Estimated gyro bias, rad/s (of the calibrated rate, ω̃/(1 + SF)).
+    accel_bias : ndarray (N, 3)
+        Estimated accelerometer bias, m/s² (of the calibrated specific force).
+    mode : ndarray (N,)
+        0 strapdown, 1 under the parachute (position and velocity only).
+    """
+
+    gyro_bias: np.ndarray
+    accel_bias: np.ndarray
+    mode: np.ndarray
 
 
 class MassProfile:
@@ -145,7 +167,7 @@ class ErrorStateEkf(Block):
     """
 
     kind = "navigation"
-    outputs = {"estimate": NavEstimate}
+    outputs = {"estimate": NavEstimate, "filter": EkfState}
 
     def __init__(self, name: str = "navigation", rate_hz: float = 100.0, *, imu, gps=None, barometer=None,
                  magnetometer=None, mass_profile: MassProfile, initial_position, gravity: float = 9.80665,
@@ -294,10 +316,10 @@ class ErrorStateEkf(Block):
             c = dcm_bi_batch(self.x[:, X_Q:X_Q + 4])
             nav[:, 3:6] = np.einsum("nij,nj->ni", c, self.x[:, 3:6])
             nav[:, 6:10] = self.x[:, X_Q:X_Q + 4]
-            inertial = self.mode == MODE_INERTIAL
-            nav[inertial, 10:13] = imu.angular_rate[inertial] - self.x[inertial, X_BG:X_BG + 3]
+            nav[:, 10:13] = imu.angular_rate - self.x[:, X_BG:X_BG + 3]
         nav[:, 13] = mass
-        return {"estimate": NavEstimate(t, nav, self.P.copy())}
+        return {"estimate": NavEstimate(t, nav, self.P.copy()),
+                "filter": EkfState(t, self.x[:, X_BG:X_BG + 3].copy(), self.x[:, X_BA:X_BA + 3].copy(), self.mode.copy())}
 
     def _descent_mode(self, t: float) -> None:
         falling = self.launched & (self.x[:, 5] < 0.0) & (self.mode == MODE_INERTIAL)

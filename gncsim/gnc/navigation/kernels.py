@@ -19,7 +19,7 @@ X_P, X_V, X_Q, X_BG, X_BA = 0, 3, 6, 10, 13
 N_NOMINAL = 16
 #: Strapdown propagation with the IMU (pad, rail, powered and coasting flight).
 MODE_INERTIAL = 0
-#: Under the parachute: position and velocity only, velocity a random walk (the plant has no attitude there).
+#: Under the parachute: position and velocity a random walk, the attitude integrated with the gyro only.
 MODE_DESCENT = 1
 
 
@@ -113,12 +113,18 @@ def propagate(x, p, mode, gyro, gyro_rate, accel_start, accel, dt, lever, gravit
             for a in range(15):
                 for b in range(3):
                     pi[a, b] += dt * pi[a, 3 + b]
+            # the acceleration is unknown: a random walk of the velocity, widened by the specific force's
+            # departure from 1 g (a canopy opening), whose direction is unknown, split over the three axes
+            fn = math.sqrt(accel[i, 0] ** 2 + accel[i, 1] ** 2 + accel[i, 2] ** 2)
+            jolt = (fn - g) * dt
             qd = q_descent[i] * s
             for k in range(3):
                 pi[k, k] += qd * dt * dt * dt / 3.0
                 pi[k, 3 + k] += qd * dt * dt / 2.0
                 pi[3 + k, k] += qd * dt * dt / 2.0
-                pi[3 + k, 3 + k] += qd * dt
+                pi[3 + k, 3 + k] += qd * dt + jolt * jolt / 3.0 * s
+            # the attitude is still integrated with the gyro (it means nothing once the plant is on its parachute)
+            _rotate_quat(xi, X_Q, wx * dt, wy * dt, wz * dt)
         else:
             # lever arm, eq. (23): f_CG = f_IMU − ω̇×r − ω×(ω×r), the same at both ends of the step
             rx, ry, rz = lever[i, 0], lever[i, 1], lever[i, 2]
@@ -221,10 +227,7 @@ def propagate(x, p, mode, gyro, gyro_rate, accel_start, accel, dt, lever, gravit
             out[3 + k] = c[0, k] * xi[3] + c[1, k] * xi[4] + c[2, k] * xi[5]
         for k in range(4):
             out[6 + k] = xi[X_Q + k]
-        if mode[i] == MODE_DESCENT:
-            out[10], out[11], out[12] = 0.0, 0.0, 0.0
-        else:
-            out[10], out[11], out[12] = wx, wy, wz
+        out[10], out[11], out[12] = wx, wy, wz
 
 
 @njit(cache=True)
