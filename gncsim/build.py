@@ -478,7 +478,8 @@ def _ekf_blocks(loaded: LoadedRocket, model: FlightModel, sensors: list) -> list
                             **{f: getattr(nav, f) for f in EKF_TUNING})
     except ValueError as exc:
         raise _block_error(loaded, exc, nav, "navigation") from None
-    return [align, ekf, NavigationErrorMonitor("navigation_error", imu.rate_hz)]
+    # 20 Hz: apogee and touchdown within 0.05 s (the monitor only evaluates; it costs the loop a step)
+    return [align, ekf, NavigationErrorMonitor("navigation_error", min(20.0, imu.rate_hz))]
 
 
 #: ``navigation:`` fields passed to :class:`~gncsim.gnc.navigation.ErrorStateEkf` as they are.

@@ -52,10 +52,11 @@ import numpy as np
 
 from ..blocks import Block
 from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, Message, NavEstimate
-from ..sensors.barometer import pressure_altitude
+from ..sensors.barometer import _EXPONENT, _LAPSE, _P0, _T0, pressure_altitude
 from ..sensors.base import ERROR_STATE, N_ERROR_STATE, dcm_bi_batch
 from .alignment import AlignmentSolution
-from .kernels import MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, propagate, update
+from .kernels import (MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, baro_residual, propagate, update,
+                      write_estimate)
 
 __all__ = ["ErrorStateEkf", "EkfState", "MassProfile", "EARTH_RADIUS"]
 
@@ -240,6 +241,12 @@ class ErrorStateEkf(Block):
         self._accel = np.zeros((n, 3))
         self._t_last = None
         self._imu_last = None
+        self._all_launched = False
+        self._any_falling = False
+        self._lever_buf = np.zeros((n, 3))
+        self._lever_buf[:, 1], self._lever_buf[:, 2] = self.imu.offset
+        self._gps_h = None
+        self._baro_h = None
         self._last_fix_t = -math.inf
         self._last_baro_t = -math.inf
         self._last_mag_t = -math.inf
@@ -271,13 +278,11 @@ class ErrorStateEkf(Block):
         if al.pressure is not None:
             self.pad_pressure = np.asarray(al.pressure, dtype=float).copy()
 
-    def _lever(self, station, offset, xcg: float) -> np.ndarray:
-        return self._tile(np.array([xcg - station, offset[0], offset[1]]))
-
     def step(self, t, inputs):
         """Propagate with the IMU sample, then the updates of the sensors that have a new sample."""
         raw: ImuSample = inputs["imu"]
-        imu = ImuSample(raw.t, raw.angular_rate * self.gyro_gain, raw.specific_force * self.accel_gain)
+        gyro = raw.angular_rate * self.gyro_gain
+        accel = raw.specific_force * self.accel_gain
         mass, xcg = self.mass_profile.at(t)
         if self._t_last is None:
             self._start(inputs["alignment"])
@@ -285,20 +290,24 @@ class ErrorStateEkf(Block):
         else:
             dt = t - self._t_last
         self._t_last = t
-        self.launched |= np.linalg.norm(imu.specific_force, axis=1) > _LAUNCH_ACCEL
-        prev = imu if self._imu_last is None else self._imu_last
-        self._imu_last = imu
-        # the samples at both ends of the step, averaged (trapezoidal rule: no lag of half a sample)
-        rate = (imu.angular_rate - prev.angular_rate) / dt if dt > 0 else np.zeros_like(imu.angular_rate)
-        propagate(self.x, self.P, self.mode, 0.5 * (prev.angular_rate + imu.angular_rate), rate,
-                  prev.specific_force, imu.specific_force, float(dt), self._lever(self.imu.station, self.imu.offset, xcg),
-                  self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale, self._nav, self._accel)
+        if not self._all_launched:
+            self.launched |= np.einsum("ij,ij->i", accel, accel) > _LAUNCH_ACCEL ** 2
+            self._all_launched = bool(self.launched.all())
+        gyro0, accel0 = (gyro, accel) if self._imu_last is None else self._imu_last
+        self._imu_last = (gyro, accel)
+        rate = (gyro - gyro0) / dt if dt > 0 else np.zeros_like(gyro)
+        lever = self._lever_buf
+        lever[:, 0] = xcg - self.imu.station
+        # the samples at both ends of the step (trapezoidal rule)
+        propagate(self.x, self.P, self.mode, 0.5 * (gyro0 + gyro), rate, accel0, accel, float(dt), lever,
+                  self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale, self._nav,
+                  self._accel)
         self._descent_mode(t)
         updated = False
         gps = inputs.get("gps")
         if gps is not None and gps.t > self._last_fix_t:
             self._last_fix_t = gps.t
-            self._gps_update(gps, imu, xcg)
+            self._gps_update(gps, gyro, xcg)
             updated = True
         baro = inputs.get("baro")
         if baro is not None and baro.t > self._last_baro_t:
@@ -306,22 +315,22 @@ class ErrorStateEkf(Block):
             self._baro_update(baro)
             updated = True
         mag = inputs.get("mag")
-        if mag is not None and mag.t > self._last_mag_t and not np.all(self.launched):
+        if mag is not None and mag.t > self._last_mag_t and not self._all_launched:
             self._last_mag_t = mag.t
             self._mag_update(mag)
             updated = True
-        nav = self._nav.copy()
+        nav = self._nav
         if updated:
-            nav[:, 0:3] = self.x[:, 0:3]
-            c = dcm_bi_batch(self.x[:, X_Q:X_Q + 4])
-            nav[:, 3:6] = np.einsum("nij,nj->ni", c, self.x[:, 3:6])
-            nav[:, 6:10] = self.x[:, X_Q:X_Q + 4]
-            nav[:, 10:13] = imu.angular_rate - self.x[:, X_BG:X_BG + 3]
+            write_estimate(self.x, gyro, nav)
+        nav = nav.copy()
         nav[:, 13] = mass
         return {"estimate": NavEstimate(t, nav, self.P.copy()),
                 "filter": EkfState(t, self.x[:, X_BG:X_BG + 3].copy(), self.x[:, X_BA:X_BA + 3].copy(), self.mode.copy())}
 
     def _descent_mode(self, t: float) -> None:
+        if not self._any_falling and not (self._all_launched and (self.x[:, 5] < 0.0).any()):
+            return
+        self._any_falling = True
         falling = self.launched & (self.x[:, 5] < 0.0) & (self.mode == MODE_INERTIAL)
         self.falling_since = np.where(falling, np.minimum(self.falling_since, t), np.inf)
         enter = falling & (t - self.falling_since >= self.descent_delay_s)
@@ -331,23 +340,24 @@ class ErrorStateEkf(Block):
             self.P[enter, 6:15, 0:6] = 0.0
             self.mode[enter] = MODE_DESCENT
 
-    def _gps_update(self, fix: GpsFix, imu: ImuSample, xcg: float) -> None:
+    def _gps_update(self, fix: GpsFix, gyro: np.ndarray, xcg: float) -> None:
         gps = self.gps
         n = self.n
-        h = np.broadcast_to(gps.observation_matrix(), (n, 6, 15)).copy()
-        r = np.broadcast_to(gps.measurement_covariance(), (n, 6, 6)).copy()
-        q = self.x[:, X_Q:X_Q + 4]
-        c_ib = np.transpose(dcm_bi_batch(q), (0, 2, 1))
+        if self._gps_h is None:
+            self._gps_h = np.ascontiguousarray(np.broadcast_to(gps.observation_matrix(), (n, 6, 15)))
+            self._gps_r = np.ascontiguousarray(np.broadcast_to(gps.measurement_covariance(), (n, 6, 6)))
+        h = self._gps_h.copy()
         p_hat = self.x[:, 0:3].copy()
         v_hat = self.x[:, 3:6].copy()
-        inertial = self.mode == MODE_INERTIAL
         if gps.station is not None:
+            inertial = self.mode == MODE_INERTIAL
+            c_ib = np.transpose(dcm_bi_batch(self.x[:, X_Q:X_Q + 4]), (0, 2, 1))
             ra = np.array([xcg - gps.station, gps.offset[0], gps.offset[1]])
-            w = imu.angular_rate - self.x[:, X_BG:X_BG + 3]
-            lever_i = np.einsum("nij,j->ni", c_ib, ra)
-            p_hat[inertial] += lever_i[inertial]
-            v_hat[inertial] += np.einsum("nij,nj->ni", c_ib, np.cross(w, ra))[inertial]
+            w = gyro - self.x[:, X_BG:X_BG + 3]
             rx = np.array([[0.0, -ra[2], ra[1]], [ra[2], 0.0, -ra[0]], [-ra[1], ra[0], 0.0]])
+            w_cross_r = w @ rx                                    # ω × r = −[r×] ω, as rows ωᵀ [r×]
+            p_hat[inertial] += (c_ib @ ra)[inertial]
+            v_hat[inertial] += (c_ib @ w_cross_r[:, :, None])[inertial, :, 0]
             h[inertial, 0:3, 6:9] = -(c_ib @ rx)[inertial]
         lat = gps.latency_s
         if lat > 0.0:
@@ -355,33 +365,33 @@ class ErrorStateEkf(Block):
             p_hat += -v_hat * lat + 0.5 * a * lat * lat
             v_hat += -a * lat
             h[:, 0:3, 3:6] -= np.eye(3) * lat
-        z = np.concatenate([fix.position_enu, fix.velocity_enu], axis=1)
-        resid = z - np.concatenate([p_hat, v_hat], axis=1)
-        use = np.asarray(fix.valid, dtype=bool) & np.all(np.isfinite(z), axis=1)
+        resid = np.concatenate([fix.position_enu - p_hat, fix.velocity_enu - v_hat], axis=1)
+        use = np.asarray(fix.valid, dtype=bool) & np.isfinite(resid).all(axis=1)
         resid[~use] = 0.0
-        self.innovations["gps"].append((fix.t, update(self.x, self.P, resid, h, r, use)))
+        self.innovations["gps"].append((fix.t, update(self.x, self.P, resid, h, self._gps_r, use)))
 
     def _baro_update(self, baro: BarometerSample) -> None:
         b = self.barometer
         n = self.n
-        # the sensor's discrete first-order lag, y ← βy + (1 − β)x with β = e^(−Δt/T) at every sample, run on
-        # the predicted height; against the current state it is a delay τ = Δt β/(1 − β) of the height
-        beta = math.exp(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
-        lag = b.period * beta / (1.0 - beta)
-        geo = lambda z: EARTH_RADIUS * z / (EARTH_RADIUS + z)  # noqa: E731
-        predicted = geo(self.x[:, 2])
-        if self._baro_lagged is None:
-            self._baro_lagged = predicted.copy()
-        else:
-            self._baro_lagged = beta * self._baro_lagged + (1.0 - beta) * predicted
-        slope = (EARTH_RADIUS / (EARTH_RADIUS + self.x[:, 2])) ** 2
-        h = np.broadcast_to(b.observation_matrix(), (n, 1, 15)).copy()
-        h[:, 0, 2] = slope
-        h[:, 0, 5] = -slope * lag
-        r = b.measurement_covariance(baro.pressure)
+        if self._baro_h is None:
+            # the sensor's discrete first-order lag, y ← βy + (1 − β)x with β = e^(−Δt/T) at every sample, run on
+            # the predicted height; against the current state it is a delay τ = Δt β/(1 − β) of the height
+            self._beta = math.exp(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
+            self._lag = b.period * self._beta / (1.0 - self._beta)
+            self._baro_h = np.ascontiguousarray(np.broadcast_to(b.observation_matrix(), (n, 1, 15)))
+            self._pad_altitude = np.ascontiguousarray(pressure_altitude(self.pad_pressure), dtype=float)
+            self._geo_z0 = np.ascontiguousarray(EARTH_RADIUS * self._z0 / (EARTH_RADIUS + self._z0))
+        first = self._baro_lagged is None
+        if first:
+            self._baro_lagged = np.zeros(n)
+            self._baro_resid = np.zeros((n, 1))
+        h = self._baro_h.copy()
         # height above the pad from pressure, zeroed on the pad's average (a constant bias cancels)
-        measured = pressure_altitude(baro.pressure) - pressure_altitude(self.pad_pressure)
-        resid = (measured - (self._baro_lagged - geo(self._z0)))[:, None]
+        baro_residual(self.x, self._baro_lagged, first, self._beta, self._lag, EARTH_RADIUS, self._pad_altitude,
+                      self._geo_z0, np.ascontiguousarray(baro.pressure, dtype=float), _T0 / _LAPSE, _P0, _EXPONENT,
+                      h, self._baro_resid)
+        resid = self._baro_resid.copy()
+        r = b.measurement_covariance(baro.pressure)
         use = np.isfinite(resid[:, 0])
         resid[~use] = 0.0
         self.innovations["baro"].append((baro.t, update(self.x, self.P, resid, h, r, use)))

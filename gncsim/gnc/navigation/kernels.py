@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["propagate", "update", "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
+__all__ = ["propagate", "update", "write_estimate", "baro_residual", "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
 
 X_P, X_V, X_Q, X_BG, X_BA = 0, 3, 6, 10, 13
 N_NOMINAL = 16
@@ -278,3 +278,38 @@ def update(x, p, residual, h, r, use):
         for a in range(6):
             xi[X_BG + a] += dx[9 + a]
     return nis
+
+
+@njit(cache=True)
+def write_estimate(x, gyro, out):
+    """The estimate in the plant's layout (p, v_B = Ĉ_BI v, q_IB, ω_B = ω̃ − b̂_g) of every filter into ``out`` (N, 14)."""
+    c = np.empty((3, 3))
+    for i in range(x.shape[0]):
+        xi = x[i]
+        _dcm_ib(xi[X_Q], xi[X_Q + 1], xi[X_Q + 2], xi[X_Q + 3], c)
+        for k in range(3):
+            out[i, k] = xi[k]
+            out[i, 3 + k] = c[0, k] * xi[3] + c[1, k] * xi[4] + c[2, k] * xi[5]
+            out[i, 10 + k] = gyro[i, k] - xi[X_BG + k]
+        for k in range(4):
+            out[i, 6 + k] = xi[X_Q + k]
+
+
+@njit(cache=True)
+def baro_residual(x, lagged, first, beta, lag, earth_radius, pad_altitude, geo_z0, pressure, t0_over_lapse, p0,
+                  exponent, h, resid):
+    """The barometer's innovation of every filter (:meth:`ErrorStateEkf._baro_update`), in place.
+
+    ``lagged`` (N,) is the sensor's lag replayed on the predicted geopotential height (set to it when
+    ``first``); ``h`` (N, 1, 15) and ``resid`` (N, 1) are written; the pressure altitude is
+    (T₀/L)(1 − (p/p₀)^exponent).
+    """
+    for i in range(x.shape[0]):
+        z = x[i, 2]
+        predicted = earth_radius * z / (earth_radius + z)
+        lagged[i] = predicted if first else beta * lagged[i] + (1.0 - beta) * predicted
+        slope = (earth_radius / (earth_radius + z)) ** 2
+        h[i, 0, 2] = slope
+        h[i, 0, 5] = -slope * lag
+        measured = t0_over_lapse * (1.0 - (pressure[i] / p0) ** exponent) - pad_altitude[i]
+        resid[i, 0] = measured - (lagged[i] - geo_z0[i])
