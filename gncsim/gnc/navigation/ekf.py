@@ -118,9 +118,12 @@ class MassProfile:
         self.mass = float(wet_mass) - (float(wet_mass) - float(dry_mass)) * impulse / total
         self.wet_mass, self.dry_mass = float(wet_mass), float(dry_mass)
         self.wet_cg, self.dry_cg = float(wet_cg), float(dry_cg)
+        self._t_end = float(self.time[-1]) if impulse[-1] > 0 else math.inf
 
     def at(self, t: float) -> tuple[float, float]:
         """Mass (kg) and CG station (m) at time ``t``."""
+        if t >= self._t_end:
+            return self.dry_mass, self.dry_cg
         m = float(np.interp(t, self.time, self.mass, left=self.wet_mass, right=self.dry_mass))
         span = self.wet_mass - self.dry_mass
         frac = (m - self.dry_mass) / span if span > 0 else 0.0
