@@ -1,0 +1,424 @@
+"""An error-state (multiplicative) extended Kalman filter: strapdown IMU, GPS, barometer, magnetometer.
+
+Nominal state: position p (ENU from the launch point, z above sea level, m), velocity v (ENU,
+m/s), attitude q_IB (scalar first), gyro bias b_g (rad/s) and accelerometer bias b_a (m/s²).
+Error state (15, :data:`gncsim.gnc.sensors.base.ERROR_STATE`): δx = (δp, δv, δθ, δb_g, δb_a), the
+attitude error a small rotation of the body frame, q = q̂ ⊗ δq(δθ).
+
+Propagation with every IMU sample (ω̃, f̃, divided by the IMU's calibrated 1 + SF), over Δt = t₁ − t₀
+since the last one (ω̂ the average of the gyro samples at both ends, each specific force rotated with
+the attitude of its instant):
+
+    ω̂ = ω̃ − b̂_g,   f̂ = f̃ − b̂_a − ω̂̇ × r − ω̂ × (ω̂ × r)    (the IMU's lever arm r from the CG, eq. (23);
+                                                   ω̂̇ the difference of two gyro samples over Δt)
+    p ← p + v Δt + ½ a Δt²,  v ← v + a Δt,  a = ½ (Ĉ_IB(t₀) f̂(t₀) + Ĉ_IB(t₁) f̂(t₁)) + (0, 0, −g(z))
+    q ← q ⊗ exp(ω̂ Δt + (Δt³/12) ω̂ × ω̂̇)                  (with the coning term of a linearly varying rate)
+    δẋ = A δx + w:  δṗ = δv,  δv̇ = −Ĉ_IB [f̂×] δθ − Ĉ_IB δb_a,  δθ̇ = −[ω̂×] δθ − δb_g,  δḃ = 0
+    P ← F P Fᵀ + s Q,  F = I + A Δt,  Q = diag(Ĉ (VRW² Δt + (Δf Δt)²/12) Ĉᵀ, ARW² Δt + (Δω Δt)²/12, q_bg Δt, q_ba Δt)
+
+with s the covariance scale (a number or one per flight), the ARW and VRW the IMU's own by default, Δf and
+Δω the changes between the two samples (the trapezoid's sampling error: a change at an unknown instant of
+the step, uniform, has the variance (Δ Δt)²/12; it also counts the white noise of the two samples, which
+adds VRW²Δt/6 and ARW²Δt/6: a 17 % margin),
+and q_b = 2σ_b²/τ from the IMU's bias instability (or a floor). Under the parachute the plant has no
+attitude (3-DOF descent): the filter then drops the accelerometer and keeps position and velocity, the
+velocity a random walk of density ``descent_accel_sigma``², widened at each step by ((|f̃| − g) Δt)²/3 per
+axis (a canopy opening); the attitude is only integrated with the gyro, and no longer corrected (descent
+mode, entered when the estimated vertical speed has been negative for ``descent_delay_s``; the parachute
+opens at apogee plus its delay).
+
+Updates (Joseph form), each with the sensor's own R and H (:meth:`measurement_covariance`,
+:meth:`observation_matrix` of the sensor blocks):
+
+* GPS (position and velocity, when ``valid``): the antenna at r_a from the CG, the fix ``latency_s`` old,
+  h = p̂ + Ĉ_IB r_a − v̂ L + ½ â L², v̂ + Ĉ_IB(ω̂ × r_a) − â L; H adds −Ĉ_IB [r_a×] on δθ and −L on δv.
+* Barometer: the height above the pad from the pressure, h_p(p) − h_p(p_pad), with p_pad the pressure
+  averaged on the pad (the alignment's; a constant bias cancels), against y − H(z₀): H(z) = R_E z/(R_E + z) the
+  geopotential height the pressure altitude measures, z₀ the pad, and y the sensor's discrete first-order lag
+  (time constant T, sampled every Δt, β = e^(−Δt/T)) run on the predicted H(ẑ), y ← βy + (1 − β)H(ẑ);
+  H of the update: the delay τ = Δt β/(1 − β), ∂h/∂z = H'(ẑ), ∂h/∂v_z = −H'(ẑ) τ.
+* Magnetometer (compensated, eq. (26)), on the pad only (before launch is detected).
+
+The filter starts from :class:`~gncsim.gnc.navigation.alignment.PadAlignment` (attitude, its covariance and
+correlation with the accelerometer bias, gyro bias), at the launch point at rest.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..blocks import Block
+from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, Message, NavEstimate
+from ..sensors.barometer import _EXPONENT, _LAPSE, _P0, _T0, pressure_altitude
+from ..sensors.base import ERROR_STATE, N_ERROR_STATE, dcm_bi_batch
+from .alignment import AlignmentSolution
+from .kernels import (MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, baro_residual, propagate, update,
+                      write_estimate)
+
+__all__ = ["ErrorStateEkf", "EkfState", "MassProfile", "EARTH_RADIUS"]
+
+EARTH_RADIUS = 6_356_766.0
+"""Earth radius of the standard atmosphere's geopotential height, m."""
+
+_LAUNCH_ACCEL = 2.0 * 9.80665  # |f| above which the filter considers the rocket launched
+
+
+def _per_flight(value, n: int, what: str) -> np.ndarray:
+    a = np.asarray(value, dtype=float)
+    if a.ndim == 0:
+        return np.full(n, float(a))
+    if a.shape != (n,):
+        raise ValueError(f"{what} has {a.size} values for a batch of {n} flights")
+    return a.copy()
+
+
+@dataclass(frozen=True)
+class EkfState(Message):
+    """What the filter estimates beyond the navigation solution (logged; controllers need not read it).
+
+    Attributes
+    ----------
+    gyro_bias : ndarray (N, 3)
+        Estimated gyro bias, rad/s (of the calibrated rate, ω̃/(1 + SF)).
+    accel_bias : ndarray (N, 3)
+        Estimated accelerometer bias, m/s² (of the calibrated specific force).
+    mode : ndarray (N,)
+        0 strapdown, 1 under the parachute (position and velocity only).
+    """
+
+    gyro_bias: np.ndarray
+    accel_bias: np.ndarray
+    mode: np.ndarray
+
+
+class MassProfile:
+    """The nominal mass and CG station against time a flight computer carries (from the motor's curve).
+
+    Parameters
+    ----------
+    time, thrust : array_like
+        The thrust curve, s from ignition and N.
+    wet_mass, dry_mass : float
+        Mass at ignition and burnout, kg (the mass falls with the impulse delivered, eq. (1)).
+    wet_cg, dry_cg : float
+        CG stations at those masses, m (eq. (17): linear in mass between them).
+    ignition_time : float
+        Ignition, s.
+    """
+
+    def __init__(self, time, thrust, wet_mass, dry_mass, wet_cg, dry_cg, ignition_time=0.0):
+        t = np.asarray(time, dtype=float)
+        f = np.asarray(thrust, dtype=float)
+        impulse = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(t))])
+        total = impulse[-1] if impulse[-1] > 0 else 1.0
+        self.time = t + float(ignition_time)
+        self.mass = float(wet_mass) - (float(wet_mass) - float(dry_mass)) * impulse / total
+        self.wet_mass, self.dry_mass = float(wet_mass), float(dry_mass)
+        self.wet_cg, self.dry_cg = float(wet_cg), float(dry_cg)
+        self._t_end = float(self.time[-1]) if impulse[-1] > 0 else math.inf
+
+    def at(self, t: float) -> tuple[float, float]:
+        """Mass (kg) and CG station (m) at time ``t``."""
+        if t >= self._t_end:
+            return self.dry_mass, self.dry_cg
+        m = float(np.interp(t, self.time, self.mass, left=self.wet_mass, right=self.dry_mass))
+        span = self.wet_mass - self.dry_mass
+        frac = (m - self.dry_mass) / span if span > 0 else 0.0
+        return m, self.dry_cg + frac * (self.wet_cg - self.dry_cg)
+
+
+class ErrorStateEkf(Block):
+    """The error-state EKF of N flights at once (``navigation: {type: ekf}``; equations in the module docstring).
+
+    Parameters
+    ----------
+    name : str
+        Block name (default ``'navigation'``).
+    rate_hz : float
+        Rate, Hz: the IMU's (the filter propagates with every IMU sample).
+    imu : Imu
+        The IMU block (its lever arm, ARW and VRW).
+    gps, barometer, magnetometer : sensor blocks, optional
+        Aiding sensors; each is used with its own R and H.
+    mass_profile : MassProfile
+        Nominal mass and CG against time (the estimate's mass; the IMU's and antenna's lever arms).
+    initial_position : array_like (3,) or (N, 3)
+        The launch point's CG position, ENU, m (z above sea level): the filter's start and the altimeter's zero.
+    gravity, gravity_k1, gravity_k2 : float
+        g(z) = gravity (1 − k₁ z + k₂ z²), z above sea level.
+    covariance_scale : float or array_like (N,)
+        Multiplies the process noise (the paper's navigation covariance scale).
+    initial_position_sigma_m, initial_velocity_sigma_mps : float
+        Initial σ of the position (each axis) and velocity.
+    initial_accel_bias_sigma_mps2 : float
+        Initial σ of the accelerometer bias (the alignment uses the same prior).
+    gyro_bias_sigma_deg_per_s : float
+        Floor of the initial gyro-bias σ (added to the pad average's).
+    gyro_noise_deg_per_rt_h, accel_noise_mps_per_rt_h : float, optional
+        Process noise ARW and VRW; default the IMU's own.
+    gyro_bias_walk_deg_per_h_rt_h, accel_bias_walk_mps2_rt_h : float, optional
+        Bias random walks (°/h/√h, m/s²/√h); default from the IMU's bias instability (2σ²/τ), at least 1e-3 of it.
+    descent_accel_sigma_mps2 : float
+        Acceleration density under the parachute, m/s²/√Hz.
+    descent_delay_s : float
+        Time the estimated vertical speed must stay negative before descent mode.
+    apply_scale_factor_calibration : bool
+        Divide the IMU's samples by its calibrated scale factors, 1 + SF (the ``scale_factor`` of the sensors
+        section, as a flight computer applies its IMU's calibration, like eq. (26) for the magnetometer).
+    """
+
+    kind = "navigation"
+    outputs = {"estimate": NavEstimate, "filter": EkfState}
+
+    def __init__(self, name: str = "navigation", rate_hz: float = 100.0, *, imu, gps=None, barometer=None,
+                 magnetometer=None, mass_profile: MassProfile, initial_position, gravity: float = 9.80665,
+                 gravity_k1: float = 0.0, gravity_k2: float = 0.0, covariance_scale=1.0,
+                 initial_position_sigma_m: float = 1.0, initial_velocity_sigma_mps: float = 0.05,
+                 initial_accel_bias_sigma_mps2: float = 0.1, gyro_bias_sigma_deg_per_s: float = 0.0,
+                 gyro_noise_deg_per_rt_h=None, accel_noise_mps_per_rt_h=None, gyro_bias_walk_deg_per_h_rt_h=None,
+                 accel_bias_walk_mps2_rt_h=None, descent_accel_sigma_mps2: float = 1.0,
+                 descent_delay_s: float = 0.5, apply_scale_factor_calibration: bool = True, sources=None):
+        super().__init__(name, rate_hz, sources)
+        self.imu, self.gps, self.barometer, self.magnetometer = imu, gps, barometer, magnetometer
+        ins = {"imu": ImuSample, "alignment": AlignmentSolution}
+        if gps is not None:
+            ins["gps"] = GpsFix
+        if barometer is not None:
+            ins["baro"] = BarometerSample
+        if magnetometer is not None:
+            ins["mag"] = MagnetometerSample
+        self.inputs = ins
+        self.sources = {"imu": imu.name, **({"gps": gps.name} if gps is not None else {}),
+                        **({"baro": barometer.name} if barometer is not None else {}),
+                        **({"mag": magnetometer.name} if magnetometer is not None else {}), **self.sources}
+        self.apply_calibration = bool(apply_scale_factor_calibration)
+        unit = np.ones(3)
+        self.gyro_gain = 1.0 / (1.0 + imu.gyro.scale_factor) if self.apply_calibration else unit
+        self.accel_gain = 1.0 / (1.0 + imu.accelerometer.scale_factor) if self.apply_calibration else unit
+        self.mass_profile = mass_profile
+        self.initial_position = np.asarray(initial_position, dtype=float)
+        self.gravity, self.gravity_k1, self.gravity_k2 = float(gravity), float(gravity_k1), float(gravity_k2)
+        self.covariance_scale = covariance_scale
+        self.sigma_p0, self.sigma_v0 = float(initial_position_sigma_m), float(initial_velocity_sigma_mps)
+        self.sigma_ba0 = float(initial_accel_bias_sigma_mps2)
+        self.sigma_bg0 = math.radians(float(gyro_bias_sigma_deg_per_s))
+        arw = imu.gyro.random_walk if gyro_noise_deg_per_rt_h is None else np.full(
+            3, math.radians(float(gyro_noise_deg_per_rt_h)) / 60.0)
+        vrw = imu.accelerometer.random_walk if accel_noise_mps_per_rt_h is None else np.full(
+            3, float(accel_noise_mps_per_rt_h) / 60.0)
+        self.q_gyro, self.q_accel = np.asarray(arw, float) ** 2, np.asarray(vrw, float) ** 2
+        self.q_gyro_bias = self._bias_walk(imu.gyro, gyro_bias_walk_deg_per_h_rt_h, math.radians(1.0) / 3600.0)
+        self.q_accel_bias = self._bias_walk(imu.accelerometer, accel_bias_walk_mps2_rt_h, 1.0)
+        self.q_descent = float(descent_accel_sigma_mps2) ** 2
+        self.descent_delay_s = float(descent_delay_s)
+        values = [self.sigma_p0, self.sigma_v0, self.sigma_ba0, self.sigma_bg0, self.q_descent, self.descent_delay_s]
+        if not all(math.isfinite(v) and v >= 0 for v in values):
+            raise ValueError("the initial sigmas, the descent noise and delay must be finite and not negative")
+        self.x = np.zeros((0, N_NOMINAL))
+        self.P = np.zeros((0, N_ERROR_STATE, N_ERROR_STATE))
+
+    @staticmethod
+    def _bias_walk(errors, given, unit) -> np.ndarray:
+        """Bias random-walk density, (unit/s)²·s: the given walk (per √h), else 2σ²/τ of the bias instability."""
+        if given is not None:
+            return np.full(3, (float(given) * unit / 60.0) ** 2)
+        q = 2.0 * errors.bias_instability ** 2 / errors.bias_correlation_time
+        return np.maximum(q, 1e-6 * (errors.random_walk ** 2))
+
+    # ------------------------------------------------------------------ running
+    def reset(self, n):
+        """Empty filters for ``n`` flights (they start at the first sample, from the alignment)."""
+        self.n = int(n)
+        self.scale = _per_flight(self.covariance_scale, self.n, "covariance_scale")
+        if np.any(~np.isfinite(self.scale) | (self.scale <= 0)):
+            raise ValueError("covariance_scale must be finite and positive")
+        self.x = np.zeros((n, N_NOMINAL))
+        self.P = np.zeros((n, N_ERROR_STATE, N_ERROR_STATE))
+        self.mode = np.full(n, MODE_INERTIAL, dtype=np.int64)
+        self.launched = np.zeros(n, dtype=bool)
+        self.falling_since = np.full(n, np.inf)
+        self._nav = np.zeros((n, 14))
+        self._accel = np.zeros((n, 3))
+        self._t_last = None
+        self._imu_last = None
+        self._all_launched = False
+        self._any_falling = False
+        self._lever_buf = np.zeros((n, 3))
+        self._lever_buf[:, 1], self._lever_buf[:, 2] = self.imu.offset
+        self._gps_h = None
+        self._baro_h = None
+        self._last_fix_t = -math.inf
+        self._last_baro_t = -math.inf
+        self._last_mag_t = -math.inf
+        self.pad_pressure = np.full(n, np.nan)
+        self._baro_lagged = None
+        self.innovations: dict[str, list] = {"gps": [], "baro": [], "mag": []}
+        self._tile = lambda a: np.ascontiguousarray(np.broadcast_to(a, (n,) + np.shape(a)), dtype=float)
+        self._q = tuple(self._tile(q) for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
+        self._q_descent = np.full(n, self.q_descent)
+
+    def _start(self, al: AlignmentSolution) -> None:
+        n = self.n
+        self.x[:, 0:3] = self.initial_position
+        self._z0 = self.x[:, 2].copy()
+        self.x[:, X_Q:X_Q + 4] = al.quaternion
+        self.x[:, X_BG:X_BG + 3] = al.gyro_bias * self.gyro_gain
+        p = np.zeros((n, 15, 15))
+        s = ERROR_STATE
+        p[:, s["position"], s["position"]] = np.eye(3) * self.sigma_p0 ** 2
+        p[:, s["velocity"], s["velocity"]] = np.eye(3) * self.sigma_v0 ** 2
+        p[:, s["attitude"], s["attitude"]] = al.attitude_covariance
+        p[:, s["attitude"], s["accel_bias"]] = al.attitude_accel_bias_covariance
+        p[:, s["accel_bias"], s["attitude"]] = np.transpose(al.attitude_accel_bias_covariance, (0, 2, 1))
+        gb = al.gyro_bias_variance * self.gyro_gain ** 2 + self.sigma_bg0 ** 2
+        for k in range(3):
+            p[:, 9 + k, 9 + k] = gb[:, k]
+            p[:, 12 + k, 12 + k] = self.sigma_ba0 ** 2
+        self.P = np.ascontiguousarray(p)
+        if al.pressure is not None:
+            self.pad_pressure = np.asarray(al.pressure, dtype=float).copy()
+
+    def step(self, t, inputs):
+        """Propagate with the IMU sample, then the updates of the sensors that have a new sample."""
+        raw: ImuSample = inputs["imu"]
+        gyro = raw.angular_rate * self.gyro_gain
+        accel = raw.specific_force * self.accel_gain
+        mass, xcg = self.mass_profile.at(t)
+        if self._t_last is None:
+            self._start(inputs["alignment"])
+            dt = 0.0
+        else:
+            dt = t - self._t_last
+        self._t_last = t
+        if not self._all_launched:
+            self.launched |= np.einsum("ij,ij->i", accel, accel) > _LAUNCH_ACCEL ** 2
+            self._all_launched = bool(self.launched.all())
+        gyro0, accel0 = (gyro, accel) if self._imu_last is None else self._imu_last
+        self._imu_last = (gyro, accel)
+        rate = (gyro - gyro0) / dt if dt > 0 else np.zeros_like(gyro)
+        lever = self._lever_buf
+        lever[:, 0] = xcg - self.imu.station
+        # the samples at both ends of the step (trapezoidal rule)
+        propagate(self.x, self.P, self.mode, 0.5 * (gyro0 + gyro), rate, accel0, accel, float(dt), lever,
+                  self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale, self._nav,
+                  self._accel)
+        self._descent_mode(t)
+        updated = False
+        gps = inputs.get("gps")
+        if gps is not None and gps.t > self._last_fix_t:
+            self._last_fix_t = gps.t
+            self._gps_update(gps, gyro, xcg)
+            updated = True
+        baro = inputs.get("baro")
+        if baro is not None and baro.t > self._last_baro_t:
+            self._last_baro_t = baro.t
+            self._baro_update(baro)
+            updated = True
+        mag = inputs.get("mag")
+        if mag is not None and mag.t > self._last_mag_t and not self._all_launched:
+            self._last_mag_t = mag.t
+            self._mag_update(mag)
+            updated = True
+        nav = self._nav
+        if updated:
+            write_estimate(self.x, gyro, nav)
+        nav = nav.copy()
+        nav[:, 13] = mass
+        return {"estimate": NavEstimate(t, nav, self.P.copy()),
+                "filter": EkfState(t, self.x[:, X_BG:X_BG + 3].copy(), self.x[:, X_BA:X_BA + 3].copy(), self.mode.copy())}
+
+    def _descent_mode(self, t: float) -> None:
+        if not self._any_falling and not (self._all_launched and (self.x[:, 5] < 0.0).any()):
+            return
+        self._any_falling = True
+        falling = self.launched & (self.x[:, 5] < 0.0) & (self.mode == MODE_INERTIAL)
+        self.falling_since = np.where(falling, np.minimum(self.falling_since, t), np.inf)
+        enter = falling & (t - self.falling_since >= self.descent_delay_s)
+        if np.any(enter):
+            # position and velocity decouple from the attitude and the biases, which the plant no longer has
+            self.P[enter, 0:6, 6:15] = 0.0
+            self.P[enter, 6:15, 0:6] = 0.0
+            self.mode[enter] = MODE_DESCENT
+
+    def _gps_update(self, fix: GpsFix, gyro: np.ndarray, xcg: float) -> None:
+        gps = self.gps
+        n = self.n
+        if self._gps_h is None:
+            self._gps_h = np.ascontiguousarray(np.broadcast_to(gps.observation_matrix(), (n, 6, 15)))
+            self._gps_r = np.ascontiguousarray(np.broadcast_to(gps.measurement_covariance(), (n, 6, 6)))
+        h = self._gps_h.copy()
+        p_hat = self.x[:, 0:3].copy()
+        v_hat = self.x[:, 3:6].copy()
+        if gps.station is not None:
+            inertial = self.mode == MODE_INERTIAL
+            c_ib = np.transpose(dcm_bi_batch(self.x[:, X_Q:X_Q + 4]), (0, 2, 1))
+            ra = np.array([xcg - gps.station, gps.offset[0], gps.offset[1]])
+            w = gyro - self.x[:, X_BG:X_BG + 3]
+            rx = np.array([[0.0, -ra[2], ra[1]], [ra[2], 0.0, -ra[0]], [-ra[1], ra[0], 0.0]])
+            w_cross_r = w @ rx                                    # ω × r = −[r×] ω, as rows ωᵀ [r×]
+            p_hat[inertial] += (c_ib @ ra)[inertial]
+            v_hat[inertial] += (c_ib @ w_cross_r[:, :, None])[inertial, :, 0]
+            h[inertial, 0:3, 6:9] = -(c_ib @ rx)[inertial]
+        lat = gps.latency_s
+        if lat > 0.0:
+            a = self._accel
+            p_hat += -v_hat * lat + 0.5 * a * lat * lat
+            v_hat += -a * lat
+            h[:, 0:3, 3:6] -= np.eye(3) * lat
+        resid = np.concatenate([fix.position_enu - p_hat, fix.velocity_enu - v_hat], axis=1)
+        use = np.asarray(fix.valid, dtype=bool) & np.isfinite(resid).all(axis=1)
+        resid[~use] = 0.0
+        self.innovations["gps"].append((fix.t, update(self.x, self.P, resid, h, self._gps_r, use)))
+
+    def _baro_update(self, baro: BarometerSample) -> None:
+        b = self.barometer
+        n = self.n
+        if self._baro_h is None:
+            # the sensor's discrete first-order lag, y ← βy + (1 − β)x with β = e^(−Δt/T) at every sample, run on
+            # the predicted height; against the current state it is a delay τ = Δt β/(1 − β) of the height
+            self._beta = math.exp(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
+            self._lag = b.period * self._beta / (1.0 - self._beta)
+            self._baro_h = np.ascontiguousarray(np.broadcast_to(b.observation_matrix(), (n, 1, 15)))
+            self._pad_altitude = np.ascontiguousarray(pressure_altitude(self.pad_pressure), dtype=float)
+            self._geo_z0 = np.ascontiguousarray(EARTH_RADIUS * self._z0 / (EARTH_RADIUS + self._z0))
+        first = self._baro_lagged is None
+        if first:
+            self._baro_lagged = np.zeros(n)
+            self._baro_resid = np.zeros((n, 1))
+        h = self._baro_h.copy()
+        # height above the pad from pressure, zeroed on the pad's average (a constant bias cancels)
+        baro_residual(self.x, self._baro_lagged, first, self._beta, self._lag, EARTH_RADIUS, self._pad_altitude,
+                      self._geo_z0, np.ascontiguousarray(baro.pressure, dtype=float), _T0 / _LAPSE, _P0, _EXPONENT,
+                      h, self._baro_resid)
+        resid = self._baro_resid.copy()
+        r = b.measurement_covariance(baro.pressure)
+        use = np.isfinite(resid[:, 0])
+        resid[~use] = 0.0
+        self.innovations["baro"].append((baro.t, update(self.x, self.P, resid, h, r, use)))
+
+    def _mag_update(self, mag: MagnetometerSample) -> None:
+        m = self.magnetometer
+        n = self.n
+        field_i = m.earth.field_enu(self.x[:, 0:3])
+        c_bi = dcm_bi_batch(self.x[:, X_Q:X_Q + 4])
+        m_hat = np.einsum("nij,nj->ni", c_bi, field_i)
+        resid = m.compensate(mag.field_body) - m_hat
+        h = m.observation_matrix(m_hat)
+        r = np.broadcast_to(m.measurement_covariance(), (n, 3, 3)).copy()
+        use = ~self.launched
+        resid[~use] = 0.0
+        self.innovations["mag"].append((mag.t, update(self.x, self.P, resid, h, r, use)))
+
+    # ------------------------------------------------------------------ after the flight
+    def metrics(self, i: int = 0) -> dict[str, float]:
+        """Mean normalised innovation squared of every aiding sensor for flight ``i`` (≈ its dimension if consistent)."""
+        out = {}
+        for key, rows in self.innovations.items():
+            vals = np.array([v[i] for _, v in rows]) if rows else np.array([])
+            vals = vals[np.isfinite(vals)]
+            if vals.size:
+                out[f"{key}_nis_mean"] = float(vals.mean())
+        return out
