@@ -72,7 +72,11 @@ def fly(
         _fail_input(loaded.error(str(exc), section))
     summary = result.summary()
     if software is not None:  # control effort, peak deflection and rate, saturation time, per actuator
-        summary["actuators"] = {b.name: b.metrics(0) for b in software.blocks if hasattr(b, "metrics")}
+        summary["actuators"] = {b.name: b.metrics(0) for b in software.blocks if hasattr(b, "metrics")
+                                and b.kind == "actuator"}
+        # the attitude error and peak roll rate while each controller acts
+        summary["controllers"] = {b.name: b.metrics(0) for b in software.blocks if hasattr(b, "metrics")
+                                  and b.kind == "controller"}
     written = []
     if folder is not None:
         try:

@@ -5,9 +5,16 @@ and the plant's phase and site (``truth``, for the activation window's events on
 writes a :class:`~gncsim.gnc.messages.ControlCommand` of roll, pitch and yaw, ``values[N, 3]``
 (rad of virtual deflection for fins and gimbals, N·m for wheels and thrusters: the gains set the
 units). Subclasses implement :meth:`ControllerBlock.law`.
+
+Every controller also keeps, per flight, how well the true attitude was held while its window was
+open (:meth:`ControllerBlock.metrics`, in ``gncsim fly --json`` and the Monte Carlo summary): the
+attitude error is the angle between the true body x axis and its direction at the first sample
+(the launch attitude on the rail), so for an attitude hold it is the error of the hold.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -17,7 +24,7 @@ from ..messages import ControlCommand, NavEstimate
 from .signals import SIGNALS, measure
 from .window import ActivationWindow
 
-__all__ = ["ControllerBlock", "AXIS_INDEX", "check_signals", "check_axes"]
+__all__ = ["ControllerBlock", "AXIS_INDEX", "check_signals", "check_axes", "body_x_axis"]
 
 #: Command columns by axis name.
 AXIS_INDEX = {"roll": 0, "pitch": 1, "yaw": 2}
@@ -43,6 +50,14 @@ def check_axes(names) -> list[int]:
         if a not in AXIS_INDEX:
             raise ValueError(f"axes: unknown axis {a!r}; one of roll, pitch, yaw")
     return [AXIS_INDEX[a] for a in names]
+
+
+def body_x_axis(q: np.ndarray) -> np.ndarray:
+    """Body x axis in the inertial (ENU) frame, ``(N, 3)``, of attitudes q_IB ``(N, 4)`` (the first row of C_BI, eq. (6))."""
+    q = np.asarray(q, dtype=float)
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    q0, q1, q2, q3 = q.T
+    return np.column_stack([q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2.0 * (q1 * q2 + q0 * q3), 2.0 * (q1 * q3 - q0 * q2)])
 
 
 class ControllerBlock(Block):
@@ -72,6 +87,12 @@ class ControllerBlock(Block):
         self._n = int(n)
         self.window.reset(self._n)
         self._reference_q = None
+        self._launch_axis = None
+        self._prev_t = None
+        self.active_time = np.zeros(self._n)             # s with the window open
+        self.error_peak = np.zeros(self._n)              # max attitude error while active, rad
+        self.error_square_time = np.zeros(self._n)       # ∫ error² dt while active, rad²·s
+        self.roll_rate_peak = np.zeros(self._n)          # max true |p| while active, rad/s
         self.reset_law(self._n)
 
     def reset_law(self, n: int) -> None:
@@ -91,4 +112,33 @@ class ControllerBlock(Block):
         cmd = np.asarray(self.law(t, signals, active), dtype=float)
         cmd = np.where(active[:, None], cmd, 0.0)
         self.last_active = active
+        self._account(t, inputs["truth"], active)
         return {"command": ControlCommand(t, cmd)}
+
+    def _account(self, t: float, truth, active: np.ndarray) -> None:
+        """Attitude error and roll rate of the truth at this sample, held over the period to the next."""
+        axis = body_x_axis(truth.quaternion)
+        if self._launch_axis is None:
+            self._launch_axis = axis
+        error = np.arccos(np.clip(np.einsum("ij,ij->i", axis, self._launch_axis), -1.0, 1.0))
+        h = np.where(active, self.dt, 0.0)
+        self.active_time += h
+        self.error_square_time += h * error * error
+        self.error_peak = np.where(active, np.maximum(self.error_peak, error), self.error_peak)
+        self.roll_rate_peak = np.where(active, np.maximum(self.roll_rate_peak, np.abs(truth.omega_body[:, 0])),
+                                       self.roll_rate_peak)
+
+    def metrics(self, i: int = 0) -> dict:
+        """How flight ``i`` was held while the window was open (``fly --json``, Monte Carlo columns).
+
+        Returns
+        -------
+        dict
+            ``active_time_s``; ``attitude_error_max_deg`` and ``attitude_error_rms_deg``, the true angle
+            of body x from its launch direction; ``roll_rate_max_dps``, the true peak |p|. The errors
+            are 0 for a flight whose window never opened.
+        """
+        time = float(self.active_time[i])
+        rms = math.sqrt(self.error_square_time[i] / time) if time > 0.0 else 0.0
+        return {"active_time_s": time, "attitude_error_max_deg": math.degrees(self.error_peak[i]),
+                "attitude_error_rms_deg": math.degrees(rms), "roll_rate_max_dps": math.degrees(self.roll_rate_peak[i])}

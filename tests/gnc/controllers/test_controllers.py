@@ -22,7 +22,8 @@ def _truth(phase, z_ground=100.0, agl=None):
     phase = np.asarray(phase, dtype=np.int64)
     agl = np.zeros(phase.shape) if agl is None else np.asarray(agl, dtype=float)
     return SimpleNamespace(phase=phase, position_enu=np.column_stack([np.zeros((phase.size, 2)), z_ground + agl]),
-                           altitude_agl=agl)
+                           altitude_agl=agl, quaternion=np.tile([1.0, 0.0, 0.0, 0.0], (phase.size, 1)),
+                           omega_body=np.zeros((phase.size, 3)))
 
 
 def _quat_axis(axis, angle):
