@@ -22,10 +22,12 @@ from tests.hostile_cases import DATA, ROCKETS
 P = L.LOG_COLUMNS.index("p_radps")
 Q0 = L.LOG_COLUMNS.index("q0")
 ATTITUDE = ROCKETS / "fin_tabs_114in_attitude.yaml"
+WHEEL = ROCKETS / "reaction_wheel_roll.yaml"
+RCS = ROCKETS / "rcs_roll.yaml"
 
 
 def _fly(path, control: bool, t_end: float):
-    loaded = load_rocket_file(path)
+    loaded = load_rocket_file(path) if not isinstance(path, dict) else _loaded(path)
     model = build_model(loaded)
     software = build_flight_software(loaded, model) if control else None
     return simulate(build_plant(model), software, t_end=t_end), software
@@ -80,11 +82,85 @@ def test_the_controller_metrics_are_the_attitude_error_of_the_log(attitude_fligh
     assert m["roll_rate_max_dps"] == pytest.approx(np.abs(p[window]).max(), rel=0.05, abs=0.1)
 
 
-# ------------------------------------------------------------------------------------------- signs
 def _data(path) -> dict:
     data = yaml.safe_load(path.read_text())
     data["motor"]["file"] = str(DATA / data["motor"]["file"].removeprefix("data/"))
     return data
+
+
+def _loaded(data: dict, folder=None):
+    import tempfile
+    from pathlib import Path
+
+    folder = Path(folder or tempfile.mkdtemp())
+    path = folder / "rocket.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return load_rocket_file(path)
+
+
+def _peak_roll_rate(result, start, stop):
+    t, _, p = _history(result)
+    return np.abs(p[(t > start) & (t < stop)]).max()
+
+
+# ------------------------------------------------------------------------------------ reaction wheel
+@pytest.fixture(scope="module")
+def wheel_flights():
+    return _fly(WHEEL, True, 23.0), _fly(WHEEL, False, 23.0)[0]
+
+
+def test_the_reaction_wheel_example_holds_the_roll_rate_without_saturating(wheel_flights):
+    (controlled, software), passive = wheel_flights
+    s = controlled.summary()
+    start, apogee = s["rail_exit_time_s"] + 0.5, s["apogee_time_s"]
+    assert _peak_roll_rate(passive, start, apogee) > 5.0              # the misalignment spins it up
+    assert _peak_roll_rate(controlled, start, apogee) < 1.0           # the wheel holds it
+    wheel = next(b for b in software.blocks if b.name == "wheel")
+    m = wheel.metrics(0)
+    assert m["saturation_time_s"] == 0.0
+    # the wheel took the misalignment's roll impulse: about half its capacity, all in one direction
+    assert 0.3 * wheel.max_speed < m["peak_speed_radps"] < 0.8 * wheel.max_speed
+    assert m["momentum_nms"] == pytest.approx(wheel.inertia * wheel.speed[0], rel=1e-12)
+    assert m["effort_nms"] == pytest.approx(abs(m["momentum_nms"]), rel=0.02)
+
+
+def test_a_wheel_too_small_for_the_disturbance_saturates_and_reports_it():
+    data = _data(WHEEL)
+    data["fins"][0]["cant_deg"] = 0.02                               # four times the roll torque
+    (controlled, software) = _fly(data, True, 23.0)
+    wheel = next(b for b in software.blocks if b.name == "wheel")
+    m = wheel.metrics(0)
+    s = controlled.summary()
+    assert m["saturation_time_s"] > 2.0
+    assert m["peak_speed_radps"] == pytest.approx(wheel.max_speed, rel=0.01)   # at its limit (relative to the body)
+    # once saturated the wheel cannot hold the roll rate any more
+    assert _peak_roll_rate(controlled, s["rail_exit_time_s"] + 0.5, s["apogee_time_s"]) > 5.0
+
+
+# ------------------------------------------------------------------------------------------------ RCS
+@pytest.fixture(scope="module")
+def rcs_flights():
+    return _fly(RCS, True, 23.0), _fly(RCS, False, 23.0)[0]
+
+
+def test_the_rcs_example_holds_the_roll_rate_and_its_gas_leaves_the_mass(rcs_flights):
+    (controlled, software), passive = rcs_flights
+    s = controlled.summary()
+    start, apogee = s["rail_exit_time_s"] + 0.5, s["apogee_time_s"]
+    assert _peak_roll_rate(passive, start, apogee) > 10.0
+    assert _peak_roll_rate(controlled, start, apogee) < 5.0
+    rcs = next(b for b in software.blocks if b.name == "rcs")
+    m = rcs.metrics(0)
+    assert 0.01 < m["propellant_used_kg"] < 0.2 and m["firings"] > 10
+    # the gas used is Σ F t_on / (Isp g0): 4 N per thruster, valve-open time summed over the thrusters
+    assert m["propellant_used_kg"] == pytest.approx(4.0 * m["valve_open_time_s"] / (rcs.isp * 9.80665), rel=1e-9)
+    # after burnout the passive rocket is at its dry mass; the controlled one lighter by the gas
+    dry = controlled.plant.model.rocket.mass.dry_mass
+    assert passive.states[0, 13] == pytest.approx(dry, abs=1e-9)
+    assert controlled.states[0, 13] == pytest.approx(dry - m["propellant_used_kg"], abs=1e-9)
+
+
+# ------------------------------------------------------------------------------------------- signs
 
 
 def _with_canards(data: dict) -> dict:
@@ -112,6 +188,8 @@ SIGN_CASES = {
     "canards ahead of the CG": (lambda: _with_canards(_data(ATTITUDE)), "tabs", ("roll", "pitch", "yaw"),
                                 math.radians(3.0)),
     "gimballed motor": (lambda: _data(ROCKETS / "tvc_model.yaml"), "gimbal", ("pitch", "yaw"), math.radians(2.0)),
+    "reaction wheel on the roll axis": (lambda: _data(WHEEL), "wheel", ("roll",), 0.2),
+    "RCS roll couples": (lambda: _data(RCS), "rcs", ("roll",), 0.3),
 }
 
 

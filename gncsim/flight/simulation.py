@@ -6,7 +6,8 @@ in one compiled call. With it, the loop advances every flight to the next
 sample instant of any component, then runs the components that are due,
 vectorised over the batch: sensors, navigation, controller, actuators
 (paper Fig. 1, section VI.A). The plant's inputs (fin deflections and the
-actuator force and moment) are held between samples. When the flight software
+actuator force and moment) are held between samples; the mass an actuator expels (RCS gas)
+is taken off the plant's mass state as it is used. When the flight software
 keeps no records, it stops once every flight of the batch is under its
 parachute (or down): the 3-DOF descent takes no input, and the rest of the
 flight is one compiled call.
@@ -84,6 +85,7 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
         run_to(t_stop)
     else:
         loop = software.start(n)
+        expelled = np.zeros(n)
         t = 0.0
         while True:
             ran = software.step(loop, t, lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm))
@@ -95,6 +97,10 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
                 fm[off] = 0.0
                 deltas[:] = delta
                 actuator_fm[:] = fm
+                # gas the actuators threw overboard leaves the mass state: CG and inertia follow, eqs. (17)–(18)
+                used = software.expelled_mass(loop, n)
+                states[:, 13] -= used - expelled
+                expelled = used
             t_next = min(software.next_time(loop), t_stop)
             running = run_to(t_next)
             t = t_next

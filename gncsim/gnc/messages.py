@@ -7,9 +7,11 @@ produced, ``t``; a consumer that runs more often than its producer sees the
 last message again (zero-order hold), as real avionics do.
 
 The plant's own output is :class:`gncsim.flight.truth.PlantTruth` (the true
-state and what sensors need). The plant's inputs are :class:`FinDeflections`
-and :class:`BodyForceMoment`; when several actuators produce them, the plant
-takes their sum.
+state and what sensors need). The plant's inputs are :class:`FinDeflections`,
+:class:`BodyForceMoment` and :class:`ExpelledMass`; when several actuators
+produce them, the plant takes their sum. Every actuator also reports what it
+did in an :class:`ActuatorState` (one subclass per actuator type), which no
+block needs to consume: it is there to be logged.
 """
 
 from __future__ import annotations
@@ -19,7 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Message", "ImuSample", "MagnetometerSample", "GpsFix", "BarometerSample", "NavEstimate",
-           "ControlCommand", "FinDeflections", "BodyForceMoment", "PLANT_INPUTS"]
+           "ControlCommand", "FinDeflections", "BodyForceMoment", "ExpelledMass", "ActuatorState", "FinServoState",
+           "GimbalState", "WheelState", "RcsState", "PLANT_INPUTS"]
 
 
 @dataclass(frozen=True)
@@ -163,5 +166,110 @@ class BodyForceMoment(Message):
     values: np.ndarray
 
 
+@dataclass(frozen=True)
+class ExpelledMass(Message):
+    """Mass an actuator has thrown overboard since the start (a plant input: RCS gas).
+
+    Attributes
+    ----------
+    mass : ndarray (N,)
+        Cumulative mass expelled, kg. The flight loop takes each increase off the plant's mass state, so
+        the CG and inertia follow it through eqs. (17)–(18).
+    """
+
+    mass: np.ndarray
+
+
+@dataclass(frozen=True)
+class ActuatorState(Message):
+    """What an actuator was asked and what it did, per channel (a log message; nothing consumes it).
+
+    Attributes
+    ----------
+    commanded : ndarray (N, k)
+        The command of each channel as the actuator latched it: panel δ or gimbal angle (rad, after resolution,
+        limit and deadband), motor torque asked (N·m), valve commanded open (1) or shut (0).
+    actual : ndarray (N, k)
+        What each channel did over the interval that ends at ``t``: panel δ or gimbal angle reached (rad),
+        motor torque applied (N·m), valve open (1) or shut (0).
+    """
+
+    commanded: np.ndarray
+    actual: np.ndarray
+
+
+@dataclass(frozen=True)
+class FinServoState(ActuatorState):
+    """Servo fins, tabs or canards: one channel per moving panel.
+
+    Attributes
+    ----------
+    rate : ndarray (N, k)
+        Servo rate of each panel, rad/s.
+    saturated : ndarray (N, k) of bool
+        Whether the panel's command was beyond its deflection limit.
+    """
+
+    rate: np.ndarray
+    saturated: np.ndarray
+
+
+@dataclass(frozen=True)
+class GimbalState(ActuatorState):
+    """A gimballed motor: channels pitch and yaw gimbal angle.
+
+    Attributes
+    ----------
+    rate : ndarray (N, 2)
+        Gimbal rates, rad/s.
+    saturated : ndarray (N, 2) of bool
+        Whether the command was beyond the gimbal limit.
+    force_moment : ndarray (N, 6)
+        The change of the thrust force and its moment about the CG that the tilt gives, body frame, N and N·m.
+    """
+
+    rate: np.ndarray
+    saturated: np.ndarray
+    force_moment: np.ndarray
+
+
+@dataclass(frozen=True)
+class WheelState(ActuatorState):
+    """A reaction wheel: one channel, the motor torque on the rotor.
+
+    Attributes
+    ----------
+    speed : ndarray (N,)
+        Rotor spin rate, inertial, rad/s.
+    momentum : ndarray (N,)
+        Rotor angular momentum J Ω along its axis, N·m·s.
+    saturated : ndarray (N,) of bool
+        Whether the torque or speed limit cut the torque asked.
+    force_moment : ndarray (N, 6)
+        The reaction on the body, N and N·m.
+    """
+
+    speed: np.ndarray
+    momentum: np.ndarray
+    saturated: np.ndarray
+    force_moment: np.ndarray
+
+
+@dataclass(frozen=True)
+class RcsState(ActuatorState):
+    """On/off thrusters: one channel per thruster (valve commanded and valve open, 0 or 1).
+
+    Attributes
+    ----------
+    force_moment : ndarray (N, 6)
+        Force and moment of the open thrusters about the CG, body frame, N and N·m.
+    propellant_used : ndarray (N,)
+        Gas used since the start, kg.
+    """
+
+    force_moment: np.ndarray
+    propellant_used: np.ndarray
+
+
 #: Message types the plant consumes (summed over their producers).
-PLANT_INPUTS = (FinDeflections, BodyForceMoment)
+PLANT_INPUTS = (FinDeflections, BodyForceMoment, ExpelledMass)

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..flight.truth import PlantTruth
 from .blocks import Block, Schedule
-from .messages import PLANT_INPUTS, BodyForceMoment, FinDeflections, Message
+from .messages import PLANT_INPUTS, BodyForceMoment, ExpelledMass, FinDeflections, Message
 
 __all__ = ["FlightSoftware", "WiringError", "Connection"]
 
@@ -258,6 +258,14 @@ class FlightSoftware:
                                        f"not ({n}, 6)")
                 fm += v
         return delta, fm
+
+    def expelled_mass(self, state: "_LoopState", n: int) -> np.ndarray:
+        """Mass ``(N,)`` the actuators have expelled since the start (RCS gas), kg: the sum of the latest messages."""
+        total = np.zeros(n)
+        for (producer, _), msg in state.latest.items():
+            if producer != PLANT and isinstance(msg, ExpelledMass):
+                total += np.asarray(msg.mass, dtype=float)
+        return total
 
 
 @dataclass

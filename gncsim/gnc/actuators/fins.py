@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from ..blocks import Block
-from ..messages import ControlCommand, FinDeflections
+from ..messages import ControlCommand, FinDeflections, FinServoState
 from ._common import axis_command
 from .servo import ServoBank
 
@@ -60,11 +60,14 @@ class FinServoActuator(Block):
         The panels are ahead of the CG (canards): the default mixer's pitch and yaw columns change sign.
     **servo
         :class:`~gncsim.gnc.actuators.servo.ServoBank` parameters.
+
+    The ``state`` output (:class:`~gncsim.gnc.messages.FinServoState`) carries the commanded and actual δ,
+    rate and saturation of every moving panel.
     """
 
     kind = "actuator"
     inputs = {"command": ControlCommand}
-    outputs = {"deflections": FinDeflections}
+    outputs = {"deflections": FinDeflections, "state": FinServoState}
 
     def __init__(self, name: str = "fins", rate_hz: float = 200.0, *, n_fins: int, panels, theta=None, mixer=None,
                  forward_of_cg: bool = False, sources=None, **servo):
@@ -105,7 +108,9 @@ class FinServoActuator(Block):
         self.servo.set_command(cmd @ self.mixer.T)
         delta = np.zeros((self._n, self.n_fins))
         delta[:, self.panels] = out
-        return {"deflections": FinDeflections(t, delta)}
+        state = FinServoState(t, commanded=self.servo.command, actual=out.copy(), rate=self.servo.rate.copy(),
+                              saturated=self.servo.saturated)
+        return {"deflections": FinDeflections(t, delta), "state": state}
 
     def metrics(self, i: int = 0) -> dict:
         """Control effort, peak deflection and rate, saturation time of flight ``i`` (``fly --json``)."""

@@ -9,8 +9,11 @@ thruster i when the command's component along its moment direction,
 commanded open for at least ``min_on_time`` (the minimum impulse bit
 F · min_on_time); each valve acts ``valve_delay`` after its command (resolved
 at the block's samples). Propellant use, Σ F_i t_on / (Isp g₀), is
-accumulated per flight; the plant's mass model does not take it (the
-thrusters' gas is not in the mass model of eqs. (17)–(18)).
+accumulated per flight and leaves the vehicle: the block outputs it as an
+:class:`~gncsim.gnc.messages.ExpelledMass` and the flight loop takes it off
+the plant's mass state, whose CG and inertia follow eqs. (17)–(18). The
+rocket file's masses therefore include the gas; once the mass is below the
+dry mass (gas used after burnout) the CG and inertia stay at their dry values.
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ import numpy as np
 
 from ...flight.truth import PlantTruth
 from ..blocks import Block
-from ..messages import BodyForceMoment, ControlCommand
+from ..messages import BodyForceMoment, ControlCommand, ExpelledMass, RcsState
 from ._common import arm_from_cg, axis_command
 
 __all__ = ["ReactionControl", "G0"]
@@ -54,11 +57,14 @@ class ReactionControl(Block):
         Command component that opens a thruster, N·m.
     cone_deg : float
         Largest angle between a thruster's moment and the command for it to open, degrees.
+
+    The ``state`` output (:class:`~gncsim.gnc.messages.RcsState`) carries every valve's command and state, the
+    force and moment of the open thrusters and the gas used.
     """
 
     kind = "actuator"
     inputs = {"command": ControlCommand, "truth": PlantTruth}
-    outputs = {"force_moment": BodyForceMoment}
+    outputs = {"force_moment": BodyForceMoment, "expelled": ExpelledMass, "state": RcsState}
 
     def __init__(self, name: str = "rcs", rate_hz: float = 100.0, *, positions, directions, thrust,
                  min_on_time: float = 0.01, valve_delay: float = 0.0, isp: float = 70.0, threshold: float = 0.0,
@@ -100,16 +106,21 @@ class ReactionControl(Block):
         self._on_since = np.full((self._n, self.count), -math.inf)
         self._pending: deque = deque()
         self.propellant_used = np.zeros(self._n)
+        self.firings = np.zeros(self._n)        # valve openings
+        self.open_time = np.zeros(self._n)      # Σ over thrusters of the time open, s
         self._t = 0.0
 
     def metrics(self, i: int = 0) -> dict:
-        """Propellant used (kg) of flight ``i``; the mass model does not take it."""
-        return {"propellant_used_kg": float(self.propellant_used[i])}
+        """Propellant used (kg), thruster firings (valve openings, all thrusters) and total valve-open time (s,
+        summed over the thrusters) of flight ``i``."""
+        return {"propellant_used_kg": float(self.propellant_used[i]), "firings": float(self.firings[i]),
+                "valve_open_time_s": float(self.open_time[i])}
 
     def step(self, t, inputs):
         """Account the last interval's propellant, update the valves, and push."""
         h = t - self._t
         self.propellant_used += (self.open * self.thrust).sum(axis=1) * h / (self.isp * G0)
+        self.open_time += self.open.sum(axis=1) * h
         self._t = t
         truth = inputs["truth"]
         cmd = axis_command(self, inputs["command"], self._n)
@@ -126,9 +137,14 @@ class ReactionControl(Block):
         self._on_since = np.where(starts, t, self._on_since)
         self.commanded = want
         self._pending.append((t + self.valve_delay, want.copy()))
+        was_open = self.open
         while self._pending and self._pending[0][0] <= t + 1e-12:
             self.open = self._pending.popleft()[1]
+        self.firings += (self.open & ~was_open).sum(axis=1)
         fm = np.zeros((self._n, 6))
         fm[:, 0:3] = self.open.astype(float) @ f
         fm[:, 3:6] = np.einsum("nk,nkj->nj", self.open.astype(float), m)
-        return {"force_moment": BodyForceMoment(t, fm)}
+        used = self.propellant_used.copy()
+        state = RcsState(t, commanded=want.astype(float), actual=self.open.astype(float), force_moment=fm.copy(),
+                         propellant_used=used)
+        return {"force_moment": BodyForceMoment(t, fm), "expelled": ExpelledMass(t, used), "state": state}

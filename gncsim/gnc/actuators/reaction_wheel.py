@@ -11,7 +11,8 @@ A body-torque command M_c (roll, pitch, yaw, N·m) asks the motor for
 τ_c = −M_c · a, limited to the torque limit. The motor's torque follows τ_c
 with its time constant (discretised exactly at the block's rate) and is cut
 so that the wheel's speed relative to the body, Ω − ω·a, stays within the
-speed limit (saturation).
+speed limit (saturation); the time during which a limit cuts the torque asked
+is reported as the saturation time.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import numpy as np
 
 from ...flight.truth import PlantTruth
 from ..blocks import Block
-from ..messages import BodyForceMoment, ControlCommand
+from ..messages import BodyForceMoment, ControlCommand, WheelState
 from ._common import axis_command
 
 __all__ = ["ReactionWheel"]
@@ -47,11 +48,14 @@ class ReactionWheel(Block):
         Rotor speed limit relative to the body, rad/s.
     time_constant : float
         Motor torque time constant, s (0: the torque follows the command at once).
+
+    The ``state`` output (:class:`~gncsim.gnc.messages.WheelState`) carries the torque asked and applied, the
+    wheel speed and momentum, whether a limit cut the torque, and the reaction on the body.
     """
 
     kind = "actuator"
     inputs = {"command": ControlCommand, "truth": PlantTruth}
-    outputs = {"force_moment": BodyForceMoment}
+    outputs = {"force_moment": BodyForceMoment, "state": WheelState}
 
     def __init__(self, name: str = "wheel", rate_hz: float = 200.0, *, axis=(1.0, 0.0, 0.0), inertia: float,
                  max_torque: float, max_speed: float, time_constant: float = 0.0, sources=None):
@@ -77,6 +81,8 @@ class ReactionWheel(Block):
         self.torque = np.zeros(self._n)      # τ on the rotor, N·m (held)
         self.effort = np.zeros(self._n)      # ∫|τ| dt, N·m·s
         self.peak_speed = np.zeros(self._n)  # max |Ω|, rad/s
+        self.saturated = np.zeros(self._n, dtype=bool)   # a limit cut the torque asked (held)
+        self.saturation_time = np.zeros(self._n)         # s with the torque cut by a limit
         self._t = 0.0
 
     @property
@@ -85,9 +91,10 @@ class ReactionWheel(Block):
         return self.inertia * self.speed
 
     def metrics(self, i: int = 0) -> dict:
-        """Torque effort ∫|τ|dt (N·m·s), peak wheel speed (rad/s) and final momentum (N·m·s) of flight ``i``."""
+        """Torque effort ∫|τ|dt (N·m·s), peak wheel speed (rad/s), final momentum (N·m·s) and the time (s) a
+        torque or speed limit cut the torque asked (saturation) of flight ``i``."""
         return {"effort_nms": float(self.effort[i]), "peak_speed_radps": float(self.peak_speed[i]),
-                "momentum_nms": float(self.momentum[i])}
+                "momentum_nms": float(self.momentum[i]), "saturation_time_s": float(self.saturation_time[i])}
 
     def step(self, t, inputs):
         """Spin the wheel over the last interval with the held torque, then set the next torque."""
@@ -95,20 +102,26 @@ class ReactionWheel(Block):
         self.speed = self.speed + self.torque * h / self.inertia
         self.effort += np.abs(self.torque) * h
         self.peak_speed = np.maximum(self.peak_speed, np.abs(self.speed))
+        self.saturation_time += self.saturated * h
         self._t = t
         truth = inputs["truth"]
         cmd = axis_command(self, inputs["command"], self._n)
-        wanted = np.clip(-(cmd @ self.axis), -self.max_torque, self.max_torque)
+        asked = -(cmd @ self.axis)
+        wanted = np.clip(asked, -self.max_torque, self.max_torque)
         period = 1.0 / self.rate_hz
         if self.time_constant > 0.0:
             k = math.exp(-period / self.time_constant)
             wanted = wanted + (self.torque - wanted) * k
+        lagged = wanted
         body_rate = truth.omega_body @ self.axis
         room = self.inertia / period
         low = (-self.max_speed + body_rate - self.speed) * room
         high = (self.max_speed + body_rate - self.speed) * room
         tau = np.clip(np.clip(wanted, np.minimum(low, 0.0), np.maximum(high, 0.0)), -self.max_torque, self.max_torque)
+        self.saturated = (np.abs(asked) > self.max_torque) | (np.abs(tau - lagged) > 1e-12 * self.max_torque)
         self.torque = tau
         fm = np.zeros((self._n, 6))
         fm[:, 3:6] = -tau[:, None] * self.axis[None, :]
-        return {"force_moment": BodyForceMoment(t, fm)}
+        state = WheelState(t, commanded=asked[:, None], actual=tau[:, None], speed=self.speed, momentum=self.momentum,
+                           saturated=self.saturated, force_moment=fm.copy())
+        return {"force_moment": BodyForceMoment(t, fm), "state": state}

@@ -18,7 +18,7 @@ import numpy as np
 
 from ...flight.truth import PlantTruth
 from ..blocks import Block
-from ..messages import BodyForceMoment, ControlCommand
+from ..messages import BodyForceMoment, ControlCommand, GimbalState
 from ._common import axis_command
 from .servo import ServoBank
 
@@ -55,12 +55,14 @@ class ThrustVectorControl(Block):
         :class:`~gncsim.gnc.actuators.servo.ServoBank` parameters of both gimbal axes (``max_deflection`` is the
         gimbal angle limit per axis).
 
-    The command's pitch and yaw columns are the gimbal angle commands, rad.
+    The command's pitch and yaw columns are the gimbal angle commands, rad. The ``state`` output
+    (:class:`~gncsim.gnc.messages.GimbalState`) carries the commanded and actual gimbal angles, their rates and
+    the force and moment of the tilt.
     """
 
     kind = "actuator"
     inputs = {"command": ControlCommand, "truth": PlantTruth}
-    outputs = {"force_moment": BodyForceMoment}
+    outputs = {"force_moment": BodyForceMoment, "state": GimbalState}
 
     def __init__(self, name: str = "tvc", rate_hz: float = 200.0, *, nozzle_station: float, sources=None, **servo):
         super().__init__(name, rate_hz, sources)
@@ -84,7 +86,9 @@ class ThrustVectorControl(Block):
         truth = inputs["truth"]
         thrust = truth.thrust if truth.thrust is not None else np.zeros(self._n)
         fm = gimbal_force_moment(thrust, angles[:, 0], angles[:, 1], self.nozzle_station - truth.xcg)
-        return {"force_moment": BodyForceMoment(t, fm)}
+        state = GimbalState(t, commanded=self.servo.command, actual=angles.copy(), rate=self.servo.rate.copy(),
+                            saturated=self.servo.saturated, force_moment=fm.copy())
+        return {"force_moment": BodyForceMoment(t, fm), "state": state}
 
     def metrics(self, i: int = 0) -> dict:
         """Control effort, peak deflection and rate, saturation time of flight ``i`` (``fly --json``)."""
