@@ -42,7 +42,7 @@ def fly(
     out: Optional[Path] = typer.Option(None, "--out", "-o", help="Folder for the log (CSV and Parquet) and plots. "
                                                                   "Default: flights/<rocket file name>."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as one JSON object on stdout."),
-    plots: bool = typer.Option(False, "--plots", help="Write PNG plots: altitude, speed and Mach, attitude, 3-D trajectory, ground track."),
+    plots: bool = typer.Option(False, "--plots", help="Write PNG plots: altitude, speed and Mach, attitude, 3-D trajectory, ground track; with a controller, command against actual per actuator and the attitude with and without control."),
     no_log: bool = typer.Option(False, "--no-log", help="Do not write the time-history log."),
     kml: bool = typer.Option(False, "--kml", help="Write flight.kml (trajectory, events, landing) for Google Earth."),
 ) -> None:
@@ -64,6 +64,9 @@ def fly(
     from .build import build_plant
     from .flight.simulation import simulate
 
+    controlled = software is not None and loaded.config.controller is not None
+    if plots and controlled:  # command against actual: from the actuators' recorded states
+        software.record = True
     # the summary comes from the events, not the log: keep the time history only when it is written
     try:
         result = simulate(build_plant(model), software, log=not no_log or plots or kml)
@@ -97,6 +100,13 @@ def fly(
                     from .analysis.plots import plot_flight
 
                     written.extend(plot_flight(result.flight_log(), stage, title=model.rocket.name))
+                    if controlled:  # command against actual, and the same rocket flown without its controller
+                        from .analysis.control_plots import plot_actuators, plot_control_comparison
+
+                        written.extend(plot_actuators(software.records, stage, title=model.rocket.name))
+                        passive = simulate(build_plant(model), None).flight_log()
+                        written.append(plot_control_comparison(result.flight_log(), passive, stage,
+                                                               title=model.rocket.name))
                 if kml:
                     from .report.kml import write_flight_kml
 
