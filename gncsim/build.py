@@ -491,6 +491,10 @@ def _actuator(loaded: LoadedRocket, model: FlightModel, cfg, i: int):
     if cfg.type == "reaction_wheel":
         return ReactionWheel(cfg.name, cfg.rate_hz, axis=cfg.axis, inertia=cfg.inertia, max_torque=cfg.max_torque,
                              max_speed=cfg.max_speed, time_constant=cfg.time_constant)
+    for j, thruster in enumerate(cfg.thrusters):
+        if not any(thruster.direction):
+            raise loaded.error("direction must be a non-zero vector (the thrust direction, body frame)",
+                               "actuators", i, "thrusters", j, "direction")
     return ReactionControl(cfg.name, cfg.rate_hz, positions=[t.position for t in cfg.thrusters],
                            directions=[t.direction for t in cfg.thrusters], thrust=[t.thrust for t in cfg.thrusters],
                            min_on_time=cfg.min_on_time, valve_delay=cfg.valve_delay, isp=cfg.isp,
@@ -532,7 +536,9 @@ def build_control(loaded: LoadedRocket, model: FlightModel) -> list:
     if c.controller is not None:
         try:
             blocks.append(_controller(c.controller))
-        except (ValueError, RegistryError) as exc:
+        except RegistryError as exc:  # the user's class: its Python path cannot be imported or lacks command
+            raise loaded.error(str(exc), "controller", "python") from None
+        except ValueError as exc:
             raise _block_error(loaded, exc, c.controller, "controller") from None
     for i, a in enumerate(c.actuators):
         try:

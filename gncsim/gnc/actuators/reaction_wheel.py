@@ -62,7 +62,7 @@ class ReactionWheel(Block):
         super().__init__(name, rate_hz, sources)
         a = np.asarray(axis, dtype=float)
         if a.shape != (3,) or not np.all(np.isfinite(a)) or np.linalg.norm(a) == 0.0:
-            raise ValueError(f"the wheel axis must be a non-zero 3-vector, got {axis!r}")
+            raise ValueError(f"axis must be a non-zero 3-vector (the spin axis, body frame), got {axis!r}")
         self.axis = a / np.linalg.norm(a)
         for key, value, positive in (("inertia", inertia, True), ("max_torque", max_torque, True),
                                      ("max_speed", max_speed, True), ("time_constant", time_constant, False)):

@@ -37,8 +37,8 @@ def discretise(system, period: float, method: str = "zoh"):
         dpoles = np.linalg.eigvals(d.A) if d.A.size else np.zeros(0)
         if np.all(cpoles.real <= 1e-12) and np.any(np.abs(dpoles) > 1.0 + 1e-9):
             worst = dpoles[np.argmax(np.abs(dpoles))]
-            raise ValueError(f"the {method} discretisation at {1 / period:g} Hz is unstable (a pole at |z| = "
-                             f"{abs(worst):.4g}): raise the rate or use method zoh")
+            raise ValueError(f"method {method} at {1 / period:g} Hz gives an unstable discretisation (a pole at "
+                             f"|z| = {abs(worst):.4g}) of a stable controller: raise the rate or use method zoh")
     else:
         d = ss
     return (np.asarray(d.A, dtype=float), np.asarray(d.B, dtype=float), np.asarray(d.C, dtype=float),

@@ -20,8 +20,9 @@ The interface (stable; it is what a team writes for its avionics):
 A scalar class gets one instance per flight of the batch, each called in a
 loop (state kept per flight); a vectorised class gets one instance for the
 batch. The activation window applies as for the built-in controllers. A
-command of the wrong shape or a non-finite value stops the run with an error
-naming the class.
+command of the wrong shape or a non-finite value, or an exception raised by
+``command``, stops the run with an error naming the class (``gncsim fly``
+exits 2 at the ``controller:`` line).
 """
 
 from __future__ import annotations
@@ -63,7 +64,7 @@ class UserController(ControllerBlock):
         try:
             return self.cls(**self.params)
         except Exception as exc:
-            raise ValueError(f"{self.path}: the class refused its params: {type(exc).__name__}: {exc}") from None
+            raise ValueError(f"params: {self.path} refused them: {type(exc).__name__}: {exc}") from None
 
     def reset_law(self, n):
         """One instance for the batch (vectorised) or one per flight."""
@@ -87,12 +88,19 @@ class UserController(ControllerBlock):
         self._state = np.asarray(inputs["estimate"].state, dtype=float)
         return super().step(t, inputs)
 
+    def _call(self, instance, t, estimate, phase):
+        """The user's ``command``; an exception in it stops the run with an error naming the class."""
+        try:
+            return instance.command(t, estimate, phase)
+        except Exception as exc:
+            raise RuntimeError(f"{self.path}.command raised {type(exc).__name__} at t = {t:.4f} s: {exc}") from None
+
     def law(self, t, signals, active):
         """Call the class: once for the batch, or once per flight whose window is open."""
         n = active.shape[0]
         if self.vectorised:
-            return self._checked(self.instances[0].command(t, self._state.copy(), self._phase.copy()), (n, 3))
+            return self._checked(self._call(self.instances[0], t, self._state.copy(), self._phase.copy()), (n, 3))
         out = np.zeros((n, 3))
         for i in np.flatnonzero(active):
-            out[i] = self._checked(self.instances[i].command(t, self._state[i].copy(), int(self._phase[i])), (3,))
+            out[i] = self._checked(self._call(self.instances[i], t, self._state[i].copy(), int(self._phase[i])), (3,))
         return out

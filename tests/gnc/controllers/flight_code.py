@@ -42,3 +42,34 @@ class NotNumbers:
 class NoCommand:
     def step(self):
         return None
+
+
+class NonFinite:
+    def command(self, t, estimate, phase):
+        return [float("nan"), 0.0, 0.0]
+
+
+class BatchWrongShape:
+    """Vectorised, but returns one command for the whole batch."""
+
+    vectorised = True
+
+    def command(self, t, estimate, phase):
+        return np.zeros(3)
+
+
+class Raises:
+    """A bug in the team's code: a key it forgot to set."""
+
+    def command(self, t, estimate, phase):
+        gains = {}
+        return [0.0, 0.0, gains["yaw"]]
+
+
+class RefusesParams:
+    def __init__(self, gain):
+        if gain < 0:
+            raise ValueError("gain must be positive")
+
+    def command(self, t, estimate, phase):
+        return [0.0, 0.0, 0.0]

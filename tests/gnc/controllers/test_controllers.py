@@ -267,7 +267,10 @@ def test_user_flight_code_scalar_or_vectorised_gives_the_same_commands(cls):
 
 
 @pytest.mark.parametrize("cls,match", [("WrongShape", "WrongShape.command returned shape \\(2,\\)"),
-                                       ("NotNumbers", "NotNumbers.command returned str")])
+                                       ("NotNumbers", "NotNumbers.command returned str"),
+                                       ("NonFinite", "NonFinite.command returned a non-finite"),
+                                       ("BatchWrongShape", r"BatchWrongShape.command returned shape \(3,\); .* \(3, 3\)"),
+                                       ("Raises", "Raises.command raised KeyError at t = ")])
 def test_user_code_that_returns_the_wrong_shape_is_named(cls, match):
     c = UserController("c", 100.0, python=f"tests.gnc.controllers.flight_code:{cls}", enable={"time": 0.0})
     with pytest.raises(RuntimeError, match=match):
@@ -278,7 +281,7 @@ def test_user_code_that_returns_the_wrong_shape_is_named(cls, match):
     ("tests.gnc.controllers.no_such_module:X", RegistryError, "cannot import"),
     ("tests.gnc.controllers.flight_code:Missing", RegistryError, "has no"),
     ("tests.gnc.controllers.flight_code:NoCommand", RegistryError, "command"),
-    ("tests.gnc.controllers.flight_code:RollDamper", ValueError, "refused its params"),
+    ("tests.gnc.controllers.flight_code:RollDamper", ValueError, "params: .*RollDamper refused them"),
 ])
 def test_user_code_that_cannot_be_used_is_refused_when_built(path, exc, match):
     params = {"wrong": 1} if path.endswith("RollDamper") else None
