@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from ...flight.truth import PlantTruth
 from ..blocks import Block
@@ -58,6 +59,23 @@ def body_x_axis(q: np.ndarray) -> np.ndarray:
     q = q / np.linalg.norm(q, axis=1, keepdims=True)
     q0, q1, q2, q3 = q.T
     return np.column_stack([q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2.0 * (q1 * q2 + q0 * q3), 2.0 * (q1 * q3 - q0 * q2)])
+
+
+@njit(cache=True)
+def _account_attitude(q, launch_axis, omega, active, dt, active_time, error_square_time, error_peak, rate_peak):
+    """Adds one sample of every active flight to its attitude-error sums (in place; one compiled call)."""
+    for i in range(q.shape[0]):
+        if not active[i]:
+            continue
+        q0, q1, q2, q3 = q[i, 0], q[i, 1], q[i, 2], q[i, 3]
+        norm = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
+        c = (launch_axis[i, 0] * (q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3)
+             + launch_axis[i, 1] * 2.0 * (q1 * q2 + q0 * q3) + launch_axis[i, 2] * 2.0 * (q1 * q3 - q0 * q2)) / norm
+        error = math.acos(min(1.0, max(-1.0, c)))
+        active_time[i] += dt
+        error_square_time[i] += dt * error * error
+        error_peak[i] = max(error_peak[i], error)
+        rate_peak[i] = max(rate_peak[i], abs(omega[i, 0]))
 
 
 class ControllerBlock(Block):
@@ -117,16 +135,12 @@ class ControllerBlock(Block):
 
     def _account(self, t: float, truth, active: np.ndarray) -> None:
         """Attitude error and roll rate of the truth at this sample, held over the period to the next."""
-        axis = body_x_axis(truth.quaternion)
+        q = np.ascontiguousarray(truth.quaternion, dtype=float)
         if self._launch_axis is None:
-            self._launch_axis = axis
-        error = np.arccos(np.clip(np.einsum("ij,ij->i", axis, self._launch_axis), -1.0, 1.0))
-        h = np.where(active, self.dt, 0.0)
-        self.active_time += h
-        self.error_square_time += h * error * error
-        self.error_peak = np.where(active, np.maximum(self.error_peak, error), self.error_peak)
-        self.roll_rate_peak = np.where(active, np.maximum(self.roll_rate_peak, np.abs(truth.omega_body[:, 0])),
-                                       self.roll_rate_peak)
+            self._launch_axis = body_x_axis(q)
+        _account_attitude(q, self._launch_axis, np.ascontiguousarray(truth.omega_body, dtype=float),
+                          np.ascontiguousarray(active), self.dt, self.active_time, self.error_square_time,
+                          self.error_peak, self.roll_rate_peak)
 
     def metrics(self, i: int = 0) -> dict:
         """How flight ``i`` was held while the window was open (``fly --json``, Monte Carlo columns).
