@@ -484,7 +484,9 @@ def _actuator(loaded: LoadedRocket, model: FlightModel, cfg, i: int):
         n_fins = sum(f.count for f in fin_sets)
         return FinServoActuator(cfg.name, cfg.rate_hz, n_fins=n_fins, panels=[offset + p for p in panels],
                                 theta=[fs.angles[p] for p in panels], mixer=cfg.mixer,
-                                forward_of_cg=cfg.forward_of_cg, **_servo_params(cfg))
+                                forward_of_cg=cfg.forward_of_cg,
+                                hinge_station=fs.station if cfg.hinge_station is None else cfg.hinge_station,
+                                **_servo_params(cfg))
     if cfg.type == "tvc":
         station = cfg.nozzle_station if cfg.nozzle_station is not None else model.rocket.nozzle_station
         return ThrustVectorControl(cfg.name, cfg.rate_hz, nozzle_station=station, **_servo_params(cfg))

@@ -207,3 +207,21 @@ def test_a_positive_command_gives_a_positive_acceleration_on_its_axis_as_built_f
             assert max(abs(wdot[j]) for j in range(3) if j != k) < 0.05 * wdot[k], (axis, wdot)
         else:
             assert np.all(np.abs(wdot) < 1e-9), (axis, wdot)     # no authority: the gimbal gives no roll
+
+
+def test_a_recorded_flight_logs_the_tab_hinge_moments():
+    loaded = load_rocket_file(ATTITUDE)
+    model = build_model(loaded)
+    software = build_flight_software(loaded, model)
+    software.record = True
+    simulate(build_plant(model), software, t_end=6.0)
+    tabs = [(t, ports["state"]) for t, ports in software.records["tabs"]]
+    hinge = np.array([s.hinge_moment[0] for _, s in tabs])
+    actual = np.array([s.actual[0] for _, s in tabs])
+    t = np.array([t for t, _ in tabs])
+    powered = (t > 1.0) & (t < 3.9)
+    assert np.all(np.isfinite(hinge[powered]))
+    # a tab hinged at its leading edge: the moment opposes the tab's own deflection (restoring), and the
+    # flow's incidence makes the rest; over the burn its magnitude follows the deflection
+    slope = np.polyfit(actual[powered].ravel(), hinge[powered].ravel(), 1)[0]
+    assert slope < 0.0

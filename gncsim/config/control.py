@@ -63,6 +63,8 @@ class FinServoConfig(_Servo):
     mixer: Matrix | None = Field(None, description="Roll/pitch/yaw → panel δ, one row [roll, pitch, yaw] per panel; "
                                                    "default [1, cos θ_i, sin θ_i].")
     forward_of_cg: bool = Field(False, description="Canards: the panels are ahead of the CG (pitch and yaw flip sign).")
+    hinge_station: Annotated[float, Field(gt=0, le=100)] | None = Field(
+        None, description="Station of the panels' hinge line, m (hinge moments); default the fin set's root leading edge.")
 
 
 class TvcConfig(_Servo):

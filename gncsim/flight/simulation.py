@@ -86,9 +86,12 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
     else:
         loop = software.start(n)
         expelled = np.zeros(n)
+        # per-panel loads for the hinge moments: a look-up per panel, made only when the messages are kept
+        fin_loads = software.record and any(getattr(b, "needs_fin_loads", False) for b in software.blocks)
         t = 0.0
         while True:
-            ran = software.step(loop, t, lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm))
+            ran = software.step(loop, t, lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm,
+                                                              fin_loads))
             if ran and software.acts_on_plant:
                 delta, fm = software.plant_inputs(loop, n, plant.n_fins)
                 # nothing acts once a flight is under its parachute or down

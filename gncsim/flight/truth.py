@@ -23,7 +23,8 @@ from numba import njit
 
 from ..dynamics import layout as L
 from ..dynamics.environment import atmosphere_at, wind_at
-from ..dynamics.forces import gravity_at
+from ..dynamics.forces import fin_aero, gravity_at
+from ..dynamics.interpolation import interp1
 from ..dynamics.frames import body_to_inertial, dcm_bi, inertial_to_body
 from ..dynamics.mass import cg_rate, mass_properties
 from ..dynamics.motion import D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_THRUST, N_DIAG, derivatives
@@ -77,6 +78,12 @@ class PlantTruth:
         Air data: m/s, –, Pa, total angle of attack in rad (NaN under the parachute).
     thrust : ndarray (N,) or None
         Motor thrust along body +x, N (zero before ignition and after burnout); what a gimballed motor tilts.
+    fin_normal_force : ndarray (N, n_fins) or None
+        Normal force of each fin panel along its normal e_n = (0, −sin θ, cos θ), N, with the deflections held
+        (section IV.B, the panel's part of eq. (14)); zero off the rail and free flight phases; None when not
+        asked for (``truth_sample(..., fin_loads=False)``). A positive δ gives a positive force.
+    fin_cp_station : ndarray (N, n_fins) or None
+        Station of each panel's centre of pressure at the flight's Mach number, m from the nose tip.
     """
 
     t: float
@@ -104,6 +111,8 @@ class PlantTruth:
     dynamic_pressure: np.ndarray
     alpha: np.ndarray
     thrust: np.ndarray | None = None
+    fin_normal_force: np.ndarray | None = None
+    fin_cp_station: np.ndarray | None = None
 
 
 @njit(cache=True)
@@ -127,7 +136,20 @@ def specific_force_body(phase, x, c, g, dx, diag, act):
 
 
 @njit(cache=True)
-def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, out):
+def _panel_loads(prm, tab, delta, u, v, w, p, q, r, xcg, mach, rho, a_snd, normal, station):
+    """Each panel's normal force (along e_n) and CP station, from :func:`~gncsim.dynamics.forces.fin_aero` itself."""
+    fins, aero = tab.fins, tab.aero
+    for j in range(fins.theta.shape[0]):
+        s = fins.fin_set[j]
+        fy, fz, _, _, _ = fin_aero(prm, aero.mach, aero.alpha, fins.fin_set[j:j + 1], fins.theta[j:j + 1],
+                                   fins.cant[j:j + 1], aero.fin_cn, aero.fin_xcp, aero.fin_rcp, delta[j:j + 1],
+                                   u, v, w, p, q, r, xcg, mach, rho, a_snd, 0.0, 0.0, 0.0, 0.0, 0.0)
+        normal[j] = -math.sin(fins.theta[j]) * fy + math.cos(fins.theta[j]) * fz
+        station[j] = interp1(aero.mach, aero.fin_xcp[s], mach)
+
+
+@njit(cache=True)
+def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, out, fin_out, fin_loads):
     dx = np.empty(14)
     diag = np.empty(N_DIAG)
     c = np.empty((3, 3))
@@ -168,10 +190,16 @@ def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, ou
         r[_QBAR] = 0.5 * r[_RHO] * vair * vair
         r[_ALPHA] = math.nan if phase == L.DESCENT else math.atan2(math.sqrt(v * v + w * w), u)
         r[_THRUST] = diag[D_THRUST] if phase == L.POWERED or phase == L.RAIL else 0.0
+        normal, station = fin_out[i, 0], fin_out[i, 1]
+        normal[:] = 0.0
+        station[:] = 0.0
+        if fin_loads and (phase == L.RAIL or phase == L.POWERED or phase == L.COAST) and vair > 1.0e-6:
+            _panel_loads(prm, tab, deltas[i], u, v, w, x[10], x[11], x[12], r[_XCG], r[_MACH], r[_RHO], r[_A],
+                         normal, station)
 
 
 def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: np.ndarray,
-                 deltas: np.ndarray, actuator_fm: np.ndarray | None = None) -> PlantTruth:
+                 deltas: np.ndarray, actuator_fm: np.ndarray | None = None, fin_loads: bool = True) -> PlantTruth:
     """The truth of every flight of ``plant`` at time ``t``, computed in one compiled call.
 
     Parameters
@@ -186,6 +214,9 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
         Fin deflections being held, rad.
     actuator_fm : ndarray (N, 6), optional
         Actuator force and moment being held (body frame, about the CG); default zero.
+    fin_loads : bool
+        Compute each panel's normal force and CP station (``fin_normal_force``, ``fin_cp_station``; None
+        otherwise): a look-up per panel and flight, which the flight loop asks for only when a block needs it.
 
     Returns
     -------
@@ -205,8 +236,10 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
     if deltas.shape[1] < 1:
         deltas = np.zeros((n, 1))
     out = np.empty((n, _N_OUT))
+    fin_out = np.empty((n, 2, deltas.shape[1]))
     _truth_batch(float(t), states, np.ascontiguousarray(phases, dtype=np.int64), aux, plant.params, plant.tables,
-                 deltas, np.ascontiguousarray(actuator_fm, dtype=float), out)
+                 deltas, np.ascontiguousarray(actuator_fm, dtype=float), out, fin_out, bool(fin_loads))
+    n_fins = plant.n_fins
 
     def cols(a, b):
         return out[:, a:b].copy()
@@ -221,4 +254,6 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
         temperature=out[:, _T].copy(), density=out[:, _RHO].copy(), speed_of_sound=out[:, _A].copy(),
         wind_enu=cols(_WIND, _WIND + 3), airspeed=out[:, _AIRSPEED].copy(), mach=out[:, _MACH].copy(),
         dynamic_pressure=out[:, _QBAR].copy(), alpha=out[:, _ALPHA].copy(), thrust=out[:, _THRUST].copy(),
+        fin_normal_force=fin_out[:, 0, :n_fins].copy() if fin_loads else None,
+        fin_cp_station=fin_out[:, 1, :n_fins].copy() if fin_loads else None,
     )

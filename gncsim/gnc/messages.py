@@ -208,10 +208,14 @@ class FinServoState(ActuatorState):
         Servo rate of each panel, rad/s.
     saturated : ndarray (N, k) of bool
         Whether the panel's command was beyond its deflection limit.
+    hinge_moment : ndarray (N, k)
+        Aerodynamic moment of each panel about its hinge line, N·m, positive in the sense of positive δ
+        (NaN when the hinge station is unknown or the flight software keeps no records).
     """
 
     rate: np.ndarray
     saturated: np.ndarray
+    hinge_moment: np.ndarray
 
 
 @dataclass(frozen=True)

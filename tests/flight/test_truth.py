@@ -168,3 +168,46 @@ def test_batch_truth_equals_the_derivatives_of_each_flight(calisto_model):
         np.testing.assert_array_equal(tr.wind_enu[i], diag[[K.D_WX, K.D_WY, K.D_WZ]])
         assert tr.mach[i] == diag[K.D_MACH] and tr.alpha[i] == diag[K.D_ALPHA]
     assert len(set(np.round(tr.airspeed, 6))) == plant.n  # the winds really differ
+
+
+@pytest.mark.parametrize("t", [1.0, 2.0, 6.0])
+def test_the_panel_normal_forces_are_the_fins_roll_moment(calisto_model, t):
+    """I_xx ṗ = Σ r_cp,i N_i: the body carries no roll moment and Calisto's I_yy = I_zz (no gyroscopic roll)."""
+    from gncsim.dynamics.mass import mass_properties
+
+    plant = build_plant(calisto_model)
+    run = Run(plant).to(t)
+    run.deltas[:] = np.radians([1.0, -0.2, 2.0, 0.3])
+    truth = run.truth(t)
+    assert truth.phase[0] in (L.POWERED, L.COAST)
+    inertia = np.empty((3, 3))
+    mass_properties(truth.mass[0], plant.params[0], inertia)
+    assert inertia[1, 1] == inertia[2, 2] and inertia[0, 1] == inertia[0, 2] == 0.0
+    aero = plant.tables.aero
+    g = plant.tables.aero_index[0]
+    rcp = aero.fin_rcp[g][plant.tables.fins.fin_set]
+    normal = truth.fin_normal_force[0]
+    assert np.all(np.abs(normal) > 0.0)
+    k_cm = plant.params[0, L.param_index("k_cm")]
+    assert inertia[0, 0] * truth.omega_dot_body[0, 0] == pytest.approx(k_cm * np.sum(rcp * normal), rel=1e-9)
+    xcp = np.interp(truth.mach[0], aero.mach, aero.fin_xcp[g][0])
+    np.testing.assert_allclose(truth.fin_cp_station[0], xcp, rtol=1e-12)
+
+
+def test_a_positive_deflection_gives_a_positive_panel_force_and_moves_no_other_panel(calisto_model):
+    plant = build_plant(calisto_model)
+    run = Run(plant).to(2.0)
+    base = run.truth(2.0).fin_normal_force[0].copy()
+    run.deltas[:] = np.radians([0.0, 1.0, 0.0, 0.0])
+    moved = run.truth(2.0).fin_normal_force[0]
+    assert moved[1] - base[1] > 0.0
+    np.testing.assert_allclose(np.delete(moved - base, 1), 0.0, atol=1e-9 * abs(moved[1] - base[1]))
+
+
+def test_no_panel_loads_on_the_pad_or_under_the_parachute(calisto_model):
+    plant = build_plant(calisto_model)
+    run = Run(plant)
+    assert np.all(run.truth(0.0).fin_normal_force == 0.0)
+    run.to(40.0)
+    truth = run.truth(40.0)
+    assert truth.phase[0] == L.DESCENT and np.all(truth.fin_normal_force == 0.0)

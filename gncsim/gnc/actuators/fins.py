@@ -17,12 +17,13 @@ import math
 
 import numpy as np
 
+from ...flight.truth import PlantTruth
 from ..blocks import Block
 from ..messages import ControlCommand, FinDeflections, FinServoState
 from ._common import axis_command
 from .servo import ServoBank
 
-__all__ = ["FinServoActuator", "default_mixer"]
+__all__ = ["FinServoActuator", "default_mixer", "hinge_moment"]
 
 
 def default_mixer(theta, forward_of_cg: bool = False) -> np.ndarray:
@@ -37,6 +38,17 @@ def default_mixer(theta, forward_of_cg: bool = False) -> np.ndarray:
     theta = np.asarray(theta, dtype=float)
     sign = -1.0 if forward_of_cg else 1.0
     return np.column_stack([np.ones_like(theta), sign * np.cos(theta), sign * np.sin(theta)])
+
+
+def hinge_moment(normal_force, cp_station, hinge_station) -> np.ndarray:
+    """Hinge moment ``−N (x_cp − x_h)`` of panels (N·m, positive in the sense of positive δ).
+
+    Examples
+    --------
+    >>> float(hinge_moment(10.0, 2.85, 2.835))      # CP 15 mm aft of the hinge: restoring
+    -0.15000000000000036
+    """
+    return -np.asarray(normal_force, dtype=float) * (np.asarray(cp_station, dtype=float) - hinge_station)
 
 
 class FinServoActuator(Block):
@@ -58,19 +70,25 @@ class FinServoActuator(Block):
         Roll/pitch/yaw → panel δ; default :func:`default_mixer`.
     forward_of_cg : bool
         The panels are ahead of the CG (canards): the default mixer's pitch and yaw columns change sign.
+    hinge_station : float or array_like (k,), optional
+        Station of each actuated panel's hinge line, m from the nose tip (for the hinge moment; NaN moments
+        without it).
     **servo
         :class:`~gncsim.gnc.actuators.servo.ServoBank` parameters.
 
     The ``state`` output (:class:`~gncsim.gnc.messages.FinServoState`) carries the commanded and actual δ,
-    rate and saturation of every moving panel.
+    rate and saturation of every moving panel, and its hinge moment (:func:`hinge_moment`) in the plant's
+    state at the sample, with the deflection held before it. The flight loop gives the plant's panel loads
+    only when the flight software keeps its records (they cost a look-up per panel); otherwise, and without
+    a hinge station, the hinge moments are NaN.
     """
 
     kind = "actuator"
-    inputs = {"command": ControlCommand}
+    inputs = {"command": ControlCommand, "truth": PlantTruth}
     outputs = {"deflections": FinDeflections, "state": FinServoState}
 
     def __init__(self, name: str = "fins", rate_hz: float = 200.0, *, n_fins: int, panels, theta=None, mixer=None,
-                 forward_of_cg: bool = False, sources=None, **servo):
+                 forward_of_cg: bool = False, hinge_station=None, sources=None, **servo):
         super().__init__(name, rate_hz, sources)
         self.n_fins = int(n_fins)
         self.panels = np.asarray(panels, dtype=np.int64)
@@ -91,6 +109,14 @@ class FinServoActuator(Block):
                              f"columns roll, pitch, yaw; got {self.mixer.shape}")
         if not np.all(np.isfinite(self.mixer)):
             raise ValueError("the mixer must be finite")
+        if hinge_station is None:
+            self.hinge_station = np.full(self.panels.size, np.nan)
+        else:
+            self.hinge_station = np.broadcast_to(np.asarray(hinge_station, dtype=float), (self.panels.size,)).copy()
+            if not np.all(np.isfinite(self.hinge_station)):
+                raise ValueError("hinge_station must be finite")
+        #: whether the flight loop must give the plant's per-panel loads (for the hinge moments)
+        self.needs_fin_loads = bool(np.all(np.isfinite(self.hinge_station)))
         self.servo = ServoBank(**servo)
         self._t = 0.0
 
@@ -108,8 +134,14 @@ class FinServoActuator(Block):
         self.servo.set_command(cmd @ self.mixer.T)
         delta = np.zeros((self._n, self.n_fins))
         delta[:, self.panels] = out
+        truth = inputs.get("truth")
+        normal = getattr(truth, "fin_normal_force", None)
+        if normal is None:
+            hinge = np.full(out.shape, np.nan)
+        else:
+            hinge = hinge_moment(normal[:, self.panels], truth.fin_cp_station[:, self.panels], self.hinge_station)
         state = FinServoState(t, commanded=self.servo.command, actual=out.copy(), rate=self.servo.rate.copy(),
-                              saturated=self.servo.saturated)
+                              saturated=self.servo.saturated, hinge_moment=hinge)
         return {"deflections": FinDeflections(t, delta), "state": state}
 
     def metrics(self, i: int = 0) -> dict:

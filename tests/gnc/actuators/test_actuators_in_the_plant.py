@@ -236,3 +236,34 @@ def test_the_actuator_types_are_registered():
     for name, cls in [("fin_servos", FinServoActuator), ("tvc", ThrustVectorControl),
                       ("reaction_wheel", ReactionWheel), ("rcs", ReactionControl)]:
         assert ACTUATORS.get(name) is cls
+
+
+def test_the_fin_state_reports_the_hinge_moment_of_each_panel_about_its_hinge_line(powered, calisto_model):
+    theta = calisto_model.rocket.geometry.fin_sets[0].angles
+    hinge = calisto_model.rocket.geometry.fin_sets[0].station          # the root leading edge
+    fins = FinServoActuator("fins", 200.0, n_fins=4, panels=range(4), theta=theta, time_constant=0.001,
+                            max_deflection=math.radians(5.0), hinge_station=hinge)
+    fins.reset(1)
+    t = 2.0
+    inputs = {"command": _command("roll", math.radians(2.0)), "truth": powered.truth(t)}
+    fins.step(0.0, inputs)
+    delta = fins.step(0.5, inputs)["deflections"].delta               # settled at +2° on every panel
+    deflected = truth_sample(powered.plant, t, powered.states, powered.phases, powered.aux, delta, powered.fm)
+    state = fins.step(0.5 + 1e-3, {**inputs, "truth": deflected})["state"]
+    assert state.hinge_moment.shape == (1, 4)
+    expected = -deflected.fin_normal_force[0] * (deflected.fin_cp_station[0] - hinge)
+    np.testing.assert_allclose(state.hinge_moment[0], expected, rtol=1e-12)
+    # the CP is aft of the leading edge and a positive δ pushes the panel along +e_n: a restoring moment,
+    # larger than the one the flow alone gives
+    undeflected = powered.truth(t)
+    alone = -undeflected.fin_normal_force[0] * (undeflected.fin_cp_station[0] - hinge)
+    assert np.all(deflected.fin_cp_station[0] > hinge)
+    assert np.all(state.hinge_moment[0] - alone < 0.0)
+    np.testing.assert_allclose(state.actual[0], math.radians(2.0), rtol=1e-9)
+
+
+def test_without_a_hinge_station_the_hinge_moment_is_nan(powered, calisto_model):
+    block = _fins(calisto_model)
+    block.reset(1)
+    state = block.step(0.0, {"command": _command("roll", 0.0), "truth": powered.truth(2.0)})["state"]
+    assert np.all(np.isnan(state.hinge_moment))
