@@ -1,8 +1,14 @@
-# A finless model rocket that flies on thrust vector control: a two-axis gimballed motor and a
-# pitch/yaw attitude PID hold it vertical during the burn. Without the gimbal it is unstable
-# (no fins). The thrust curve is a hand-written flat F-class curve (data/tvc_demo_F30.csv).
+# A model rocket that flies on thrust vector control: a two-axis gimballed motor and a pitch/yaw
+# attitude PID hold it vertical during the burn. Its three small fins (30 mm span) do not make it
+# stable: the static margin is -0.3 cal at lift-off and near zero after burnout, so without the
+# gimbal it tilts over 30 deg during the burn; they only damp its coast to apogee, where the
+# gimbal has no authority. The thrust curve is a hand-written flat F-class curve
+# (data/tvc_demo_F30.csv).
 name: TVC model
 body: {diameter: 0.076, nose: {shape: ogive, length: 0.18}, tube_length: 0.62}
+fins:
+  - {name: fins, count: 3, root_chord: 0.08, tip_chord: 0.04, span: 0.03, sweep_length: 0.04,
+     thickness: 0.002, profile: square, station: 0.72, theta_deg: 0}
 mass:
   wet: {mass: 1.25, cg: 0.46, inertia: [0.0012, 0.075, 0.075]}
   dry: {mass: 1.15, cg: 0.44, inertia: [0.0011, 0.070, 0.070]}

@@ -69,7 +69,7 @@ def test_the_recorded_gimbal_state_is_the_servo_at_every_sample(tvc_flight):
     h = actuator_history(software.records)["gimbal"]
     assert h["type"] == "GimbalState"
     np.testing.assert_allclose(np.diff(h["t"]), 1.0 / gimbal.rate_hz, rtol=1e-9)
-    assert np.abs(h["commanded"]).max() > math.radians(0.1)          # the controller worked the gimbal
+    assert np.abs(h["commanded"]).max() > math.radians(0.02)         # the controller worked the gimbal
     assert np.abs(h["actual"]).max() <= gimbal.servo.max_deflection + 1e-15
     # a first-order servo: over one period the actual angle closes 1 - exp(-h/τ) of its gap to the held command
     tau, period = gimbal.servo.tau, 1.0 / gimbal.rate_hz
