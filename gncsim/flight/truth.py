@@ -84,6 +84,9 @@ class PlantTruth:
         asked for (``truth_sample(..., fin_loads=False)``). A positive δ gives a positive force.
     fin_cp_station : ndarray (N, n_fins) or None
         Station of each panel's centre of pressure at the flight's Mach number, m from the nose tip.
+    fin_deflection_force_moment : ndarray (N, n_fins, 6) or None
+        What each panel's deflection adds to the force and moment about the CG (body frame, N and N·m, the
+        moment scaled by the flight's k_cm as in eq. (15)): the panel's load with its δ less its load at δ = 0.
     """
 
     t: float
@@ -113,6 +116,7 @@ class PlantTruth:
     thrust: np.ndarray | None = None
     fin_normal_force: np.ndarray | None = None
     fin_cp_station: np.ndarray | None = None
+    fin_deflection_force_moment: np.ndarray | None = None
 
 
 @njit(cache=True)
@@ -136,20 +140,34 @@ def specific_force_body(phase, x, c, g, dx, diag, act):
 
 
 @njit(cache=True)
-def _panel_loads(prm, tab, delta, u, v, w, p, q, r, xcg, mach, rho, a_snd, normal, station):
-    """Each panel's normal force (along e_n) and CP station, from :func:`~gncsim.dynamics.forces.fin_aero` itself."""
+def _panel_loads(prm, tab, delta, u, v, w, p, q, r, xcg, mach, rho, a_snd, normal, station, control):
+    """Each panel's normal force (along e_n), CP station and the force and moment its deflection adds, from
+    :func:`~gncsim.dynamics.forces.fin_aero` itself (called on the one panel, with its δ and with δ = 0)."""
     fins, aero = tab.fins, tab.aero
+    zero = np.zeros(1)
+    kcm = prm[L.P_K_CM]
     for j in range(fins.theta.shape[0]):
         s = fins.fin_set[j]
-        fy, fz, _, _, _ = fin_aero(prm, aero.mach, aero.alpha, fins.fin_set[j:j + 1], fins.theta[j:j + 1],
-                                   fins.cant[j:j + 1], aero.fin_cn, aero.fin_xcp, aero.fin_rcp, delta[j:j + 1],
-                                   u, v, w, p, q, r, xcg, mach, rho, a_snd, 0.0, 0.0, 0.0, 0.0, 0.0)
+        panel = (fins.fin_set[j:j + 1], fins.theta[j:j + 1], fins.cant[j:j + 1])
+        fy, fz, mx, my, mz = fin_aero(prm, aero.mach, aero.alpha, panel[0], panel[1], panel[2], aero.fin_cn,
+                                      aero.fin_xcp, aero.fin_rcp, delta[j:j + 1], u, v, w, p, q, r, xcg, mach, rho,
+                                      a_snd, 0.0, 0.0, 0.0, 0.0, 0.0)
+        fy0, fz0, mx0, my0, mz0 = fin_aero(prm, aero.mach, aero.alpha, panel[0], panel[1], panel[2], aero.fin_cn,
+                                           aero.fin_xcp, aero.fin_rcp, zero, u, v, w, p, q, r, xcg, mach, rho,
+                                           a_snd, 0.0, 0.0, 0.0, 0.0, 0.0)
         normal[j] = -math.sin(fins.theta[j]) * fy + math.cos(fins.theta[j]) * fz
         station[j] = interp1(aero.mach, aero.fin_xcp[s], mach)
+        control[j, 0] = 0.0
+        control[j, 1] = fy - fy0
+        control[j, 2] = fz - fz0
+        control[j, 3] = kcm * (mx - mx0)
+        control[j, 4] = kcm * (my - my0)
+        control[j, 5] = kcm * (mz - mz0)
 
 
 @njit(cache=True)
-def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, out, fin_out, fin_loads):
+def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, out, fin_out, fin_control,
+                 fin_loads):
     dx = np.empty(14)
     diag = np.empty(N_DIAG)
     c = np.empty((3, 3))
@@ -190,12 +208,13 @@ def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, ou
         r[_QBAR] = 0.5 * r[_RHO] * vair * vair
         r[_ALPHA] = math.nan if phase == L.DESCENT else math.atan2(math.sqrt(v * v + w * w), u)
         r[_THRUST] = diag[D_THRUST] if phase == L.POWERED or phase == L.RAIL else 0.0
-        normal, station = fin_out[i, 0], fin_out[i, 1]
+        normal, station, control = fin_out[i, 0], fin_out[i, 1], fin_control[i]
         normal[:] = 0.0
         station[:] = 0.0
+        control[:, :] = 0.0
         if fin_loads and (phase == L.RAIL or phase == L.POWERED or phase == L.COAST) and vair > 1.0e-6:
             _panel_loads(prm, tab, deltas[i], u, v, w, x[10], x[11], x[12], r[_XCG], r[_MACH], r[_RHO], r[_A],
-                         normal, station)
+                         normal, station, control)
 
 
 def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: np.ndarray,
@@ -215,8 +234,8 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
     actuator_fm : ndarray (N, 6), optional
         Actuator force and moment being held (body frame, about the CG); default zero.
     fin_loads : bool
-        Compute each panel's normal force and CP station (``fin_normal_force``, ``fin_cp_station``; None
-        otherwise): a look-up per panel and flight, which the flight loop asks for only when a block needs it.
+        Compute each panel's loads (``fin_normal_force``, ``fin_cp_station``, ``fin_deflection_force_moment``;
+        None otherwise): a look-up per panel and flight, which the flight loop asks for only when a block needs it.
 
     Returns
     -------
@@ -237,8 +256,9 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
         deltas = np.zeros((n, 1))
     out = np.empty((n, _N_OUT))
     fin_out = np.empty((n, 2, deltas.shape[1]))
+    fin_control = np.empty((n, deltas.shape[1], 6))
     _truth_batch(float(t), states, np.ascontiguousarray(phases, dtype=np.int64), aux, plant.params, plant.tables,
-                 deltas, np.ascontiguousarray(actuator_fm, dtype=float), out, fin_out, bool(fin_loads))
+                 deltas, np.ascontiguousarray(actuator_fm, dtype=float), out, fin_out, fin_control, bool(fin_loads))
     n_fins = plant.n_fins
 
     def cols(a, b):
@@ -256,4 +276,5 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
         dynamic_pressure=out[:, _QBAR].copy(), alpha=out[:, _ALPHA].copy(), thrust=out[:, _THRUST].copy(),
         fin_normal_force=fin_out[:, 0, :n_fins].copy() if fin_loads else None,
         fin_cp_station=fin_out[:, 1, :n_fins].copy() if fin_loads else None,
+        fin_deflection_force_moment=fin_control[:, :n_fins].copy() if fin_loads else None,
     )

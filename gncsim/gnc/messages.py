@@ -211,11 +211,15 @@ class FinServoState(ActuatorState):
     hinge_moment : ndarray (N, k)
         Aerodynamic moment of each panel about its hinge line, N·m, positive in the sense of positive δ
         (NaN when the hinge station is unknown or the flight software keeps no records).
+    force_moment : ndarray (N, 6)
+        What the panels' deflections add to the force and moment about the CG, body frame, N and N·m (NaN
+        when the flight software keeps no records).
     """
 
     rate: np.ndarray
     saturated: np.ndarray
     hinge_moment: np.ndarray
+    force_moment: np.ndarray
 
 
 @dataclass(frozen=True)

@@ -211,3 +211,24 @@ def test_no_panel_loads_on_the_pad_or_under_the_parachute(calisto_model):
     run.to(40.0)
     truth = run.truth(40.0)
     assert truth.phase[0] == L.DESCENT and np.all(truth.fin_normal_force == 0.0)
+
+
+@pytest.mark.parametrize("t", [1.0, 2.0, 6.0])
+def test_the_panels_deflection_loads_are_what_the_deflections_change_in_the_dynamics(calisto_model, t):
+    """I Δω̇ = Σ ΔM_i and m Δf = Σ ΔF_i between the deflected and the undeflected fins in the same state."""
+    from gncsim.dynamics.mass import mass_properties
+
+    plant = build_plant(calisto_model)
+    run = Run(plant).to(t)
+    undeflected = run.truth(t)
+    run.deltas[:] = np.radians([1.0, -0.2, 2.0, 0.3])
+    deflected = run.truth(t)
+    inertia = np.empty((3, 3))
+    mass_properties(deflected.mass[0], plant.params[0], inertia)
+    total = deflected.fin_deflection_force_moment[0].sum(axis=0)
+    assert np.all(undeflected.fin_deflection_force_moment == 0.0)
+    dw = deflected.omega_dot_body[0] - undeflected.omega_dot_body[0]
+    np.testing.assert_allclose(inertia @ dw, total[3:], rtol=1e-9, atol=1e-9 * np.abs(total[3:]).max())
+    df = (deflected.specific_force_body[0] - undeflected.specific_force_body[0]) * deflected.mass[0]
+    np.testing.assert_allclose(df, total[:3], rtol=1e-9, atol=1e-9 * np.abs(total[:3]).max())
+    assert total[3] > 0.0                                   # Σ δ > 0: a positive roll moment

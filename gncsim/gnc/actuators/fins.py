@@ -77,10 +77,12 @@ class FinServoActuator(Block):
         :class:`~gncsim.gnc.actuators.servo.ServoBank` parameters.
 
     The ``state`` output (:class:`~gncsim.gnc.messages.FinServoState`) carries the commanded and actual δ,
-    rate and saturation of every moving panel, and its hinge moment (:func:`hinge_moment`) in the plant's
+    rate and saturation of every moving panel, the force and moment the deflections add, and each panel's
+    hinge moment (:func:`hinge_moment`) in the plant's
     state at the sample, with the deflection held before it. The flight loop gives the plant's panel loads
-    only when the flight software keeps its records (they cost a look-up per panel); otherwise, and without
-    a hinge station, the hinge moments are NaN.
+    only when the flight software keeps its records (they cost two look-ups per panel); otherwise the hinge
+    moments and the force and moment of the deflections are NaN (the hinge moments also without a hinge
+    station).
     """
 
     kind = "actuator"
@@ -115,8 +117,8 @@ class FinServoActuator(Block):
             self.hinge_station = np.broadcast_to(np.asarray(hinge_station, dtype=float), (self.panels.size,)).copy()
             if not np.all(np.isfinite(self.hinge_station)):
                 raise ValueError("hinge_station must be finite")
-        #: whether the flight loop must give the plant's per-panel loads (for the hinge moments)
-        self.needs_fin_loads = bool(np.all(np.isfinite(self.hinge_station)))
+        #: the flight loop must give the plant's per-panel loads (hinge moments, control force and moment)
+        self.needs_fin_loads = True
         self.servo = ServoBank(**servo)
         self._t = 0.0
 
@@ -138,10 +140,12 @@ class FinServoActuator(Block):
         normal = getattr(truth, "fin_normal_force", None)
         if normal is None:
             hinge = np.full(out.shape, np.nan)
+            fm = np.full((self._n, 6), np.nan)
         else:
             hinge = hinge_moment(normal[:, self.panels], truth.fin_cp_station[:, self.panels], self.hinge_station)
+            fm = truth.fin_deflection_force_moment[:, self.panels].sum(axis=1)
         state = FinServoState(t, commanded=self.servo.command, actual=out.copy(), rate=self.servo.rate.copy(),
-                              saturated=self.servo.saturated, hinge_moment=hinge)
+                              saturated=self.servo.saturated, hinge_moment=hinge, force_moment=fm)
         return {"deflections": FinDeflections(t, delta), "state": state}
 
     def metrics(self, i: int = 0) -> dict:

@@ -260,6 +260,9 @@ def test_the_fin_state_reports_the_hinge_moment_of_each_panel_about_its_hinge_li
     assert np.all(deflected.fin_cp_station[0] > hinge)
     assert np.all(state.hinge_moment[0] - alone < 0.0)
     np.testing.assert_allclose(state.actual[0], math.radians(2.0), rtol=1e-9)
+    np.testing.assert_allclose(state.force_moment[0], deflected.fin_deflection_force_moment[0].sum(axis=0),
+                               rtol=1e-12)
+    assert state.force_moment[0, 3] > 0.0                   # +roll command: +roll moment
 
 
 def test_without_a_hinge_station_the_hinge_moment_is_nan(powered, calisto_model):
@@ -267,3 +270,13 @@ def test_without_a_hinge_station_the_hinge_moment_is_nan(powered, calisto_model)
     block.reset(1)
     state = block.step(0.0, {"command": _command("roll", 0.0), "truth": powered.truth(2.0)})["state"]
     assert np.all(np.isnan(state.hinge_moment))
+    assert np.all(np.isfinite(state.force_moment))       # the deflections' loads need no hinge station
+
+
+def test_without_the_plant_loads_the_fin_state_has_nan_loads(powered, calisto_model):
+    block = _fins(calisto_model)
+    block.reset(1)
+    truth = truth_sample(powered.plant, 2.0, powered.states, powered.phases, powered.aux, powered.deltas,
+                         powered.fm, fin_loads=False)
+    state = block.step(0.0, {"command": _command("roll", 0.0), "truth": truth})["state"]
+    assert np.all(np.isnan(state.hinge_moment)) and np.all(np.isnan(state.force_moment))
