@@ -1,9 +1,11 @@
 """Speed of the closed loop: one flight of the control examples, ignition to landing, against the passive flight.
 
 Prints medians over repeated in-process runs (after warm-up) of
-``rockets/fin_tabs_114in.yaml`` (tab servos at 400 Hz, roll PID at 200 Hz, truth navigation) and
-``rockets/tvc_model.yaml`` (gimbal at 200 Hz, attitude PID at 100 Hz), each with and without its
-flight software, and the batch speed of 100 fin-tab flights flown together.
+``rockets/fin_tabs_114in.yaml`` (tab servos at 400 Hz, roll PID at 200 Hz, truth navigation), its
+attitude-hold variant (three PID loops), ``rockets/tvc_model.yaml`` (gimbal at 200 Hz, attitude PID at
+100 Hz), ``rockets/reaction_wheel_roll.yaml`` and ``rockets/rcs_roll.yaml`` (wheel or valves and a
+roll PID at 200 Hz), each with and without its flight software, and the batch speed of 100 fin-tab
+flights flown together.
 
 Run: ``python benchmarks/control.py [--repeat N]``.
 """
@@ -34,7 +36,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args(argv)
-    for name in ("fin_tabs_114in", "tvc_model"):
+    for name in ("fin_tabs_114in", "fin_tabs_114in_attitude", "tvc_model", "reaction_wheel_roll", "rcs_roll"):
         loaded = load_rocket_file(ROOT / "rockets" / f"{name}.yaml")
         model = build_model(loaded)
         closed = _median(lambda: simulate(build_plant(model), build_flight_software(loaded, model), log=False),
