@@ -86,7 +86,7 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
     else:
         loop = software.start(n)
         expelled = np.zeros(n)
-        # per-panel loads for the hinge moments: a look-up per panel, made only when the messages are kept
+        # per-panel loads (hinge moments, the deflections' force and moment): look-ups made only when messages are kept
         fin_loads = software.record and any(getattr(b, "needs_fin_loads", False) for b in software.blocks)
         t = 0.0
         while True:
