@@ -6,10 +6,16 @@ in one compiled call. With it, the loop advances every flight to the next
 sample instant of any component, then runs the components that are due,
 vectorised over the batch: sensors, navigation, controller, actuators
 (paper Fig. 1, section VI.A). The plant's inputs (fin deflections and the
-actuator force and moment) are held between samples. When the flight software
-keeps no records, it stops once every flight of the batch is under its
-parachute (or down): the 3-DOF descent takes no input, and the rest of the
-flight is one compiled call.
+actuator force and moment) are held between samples.
+
+Under the parachute (the 3-DOF descent takes no input and has no attitude):
+when the flight software keeps no records and no navigation block runs in
+the descent, each flight, from the first sample instant it is under its
+parachute, is flown to the end alone in one compiled call, so a flight's
+result does not depend on the other flights of its batch. Otherwise, once
+every flight is under its parachute, each block runs at its descent rate
+(:func:`gncsim.gnc.software.descent_rate`: the IMU and the magnetometer stop,
+GPS and barometer go on to landing).
 """
 
 from __future__ import annotations
@@ -37,6 +43,18 @@ def _rows_needed(plant: Plant, log_interval: float) -> int:
     ascent = min(t_max, 120.0) / step
     descent = t_max / max(log_interval, dtd)
     return int(ascent + descent) + 64
+
+
+def _finish(plant: Plant, idx: np.ndarray, t_stop: float, states, phases, aux, events, deltas, logbuf, log_n,
+            log_interval: float) -> None:
+    """Fly flights ``idx`` of the batch alone to ``t_stop`` with zero plant inputs (their arrays updated in place)."""
+    sub = plant.select(idx)
+    st, ph, ax, ev = states[idx], phases[idx], aux[idx], events[idx]
+    lg, ln = logbuf[idx], log_n[idx]
+    K.advance(t_stop, st, ph, ax, ev, sub.params, sub.tables, np.zeros((idx.size, deltas.shape[1])),
+              np.zeros((idx.size, 6)), lg, ln, log_interval)
+    states[idx], phases[idx], aux[idx], events[idx] = st, ph, ax, ev
+    logbuf[idx], log_n[idx] = lg, ln
 
 
 def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool = True,
@@ -84,6 +102,12 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
         run_to(t_stop)
     else:
         loop = software.start(n)
+        # Without records and with no navigation under the parachute, nothing the flight software produces in
+        # the descent is kept: each flight, from the first sample instant it is under its parachute, is flown
+        # to the end alone, in one compiled call, exactly as if it were the only flight of the batch.
+        finish_alone = not software.record and not software.runs_under_parachute()
+        finished = np.zeros(n, dtype=bool)
+        descent = False
         t = 0.0
         while True:
             ran = software.step(loop, t, lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm))
@@ -100,12 +124,27 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
             t = t_next
             if running == 0 or t >= t_stop - 1e-12:
                 break
-            if not software.record and np.all(phases >= L.DESCENT):
-                # every flight is under its parachute or down: the 3-DOF descent takes no input, and nothing
-                # keeps the blocks' samples, so the flight software stops and the rest is one compiled call
+            under = phases >= L.DESCENT
+            if finish_alone:
+                new = under & ~finished
+                if np.any(new):
+                    finished |= new
+                    if np.all(finished):
+                        deltas[:] = 0.0
+                        actuator_fm[:] = 0.0
+                        run_to(t_stop)
+                        break
+                    _finish(plant, np.flatnonzero(new), t_stop, states, phases, aux, events, deltas, logbuf,
+                            log_n, float(log_interval))
+            elif not descent and np.all(under):
+                # every flight is under its parachute: the blocks go to their descent rates (IMU and
+                # magnetometer stop, GPS and barometer go on), the plant inputs are zero
+                descent = True
                 deltas[:] = 0.0
                 actuator_fm[:] = 0.0
-                run_to(t_stop)
-                break
+                software.enter_descent(loop)
+                if software.next_time(loop) == np.inf:
+                    run_to(t_stop)
+                    break
     return BatchResult(plant=plant, states=states, phases=phases, events=events,
                        log=logbuf, log_rows=log_n)

@@ -190,7 +190,8 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
     Returns
     -------
     PlantTruth
-        Arrays over the batch; they do not alias the plant's arrays.
+        Arrays over the batch; they do not alias the plant's arrays. The fields other than ``state`` and
+        ``phase`` are read-only views of one array made for this sample.
 
     Examples
     --------
@@ -201,24 +202,28 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
     n = states.shape[0]
     if actuator_fm is None:
         actuator_fm = np.zeros((n, 6))
-    deltas = np.ascontiguousarray(deltas, dtype=float)
+    deltas, phases, actuator_fm = np.asarray(deltas), np.asarray(phases), np.asarray(actuator_fm)
+    if deltas.dtype != np.float64 or not deltas.flags.c_contiguous:
+        deltas = np.ascontiguousarray(deltas, dtype=float)
     if deltas.shape[1] < 1:
         deltas = np.zeros((n, 1))
+    if phases.dtype != np.int64 or not phases.flags.c_contiguous:
+        phases = np.ascontiguousarray(phases, dtype=np.int64)
+    if actuator_fm.dtype != np.float64 or not actuator_fm.flags.c_contiguous:
+        actuator_fm = np.ascontiguousarray(actuator_fm, dtype=float)
     out = np.empty((n, _N_OUT))
-    _truth_batch(float(t), states, np.ascontiguousarray(phases, dtype=np.int64), aux, plant.params, plant.tables,
-                 deltas, np.ascontiguousarray(actuator_fm, dtype=float), out)
+    _truth_batch(float(t), states, phases, aux, plant.params, plant.tables, deltas, actuator_fm, out)
+    out.flags.writeable = False  # the fields are views of one block: no block may edit what the others read
 
-    def cols(a, b):
-        return out[:, a:b].copy()
-
+    # views of the fresh ``out`` block: one allocation per sample, nothing aliases the plant's arrays
     return PlantTruth(
-        t=float(t), state=states.copy(), phase=np.array(phases, copy=True),
-        position_enu=cols(_POS, _POS + 3), velocity_enu=cols(_VEL_I, _VEL_I + 3), velocity_body=cols(_VEL_B, _VEL_B + 3),
-        quaternion=cols(_QUAT, _QUAT + 4), omega_body=cols(_OMEGA, _OMEGA + 3),
-        omega_dot_body=cols(_OMEGA_DOT, _OMEGA_DOT + 3), accel_inertial=cols(_ACC_I, _ACC_I + 3),
-        specific_force_body=cols(_SF_B, _SF_B + 3), mass=out[:, _MASS].copy(), xcg=out[:, _XCG].copy(),
-        xcg_rate=out[:, _XCG_RATE].copy(), altitude_agl=out[:, _AGL].copy(), pressure=out[:, _P].copy(),
-        temperature=out[:, _T].copy(), density=out[:, _RHO].copy(), speed_of_sound=out[:, _A].copy(),
-        wind_enu=cols(_WIND, _WIND + 3), airspeed=out[:, _AIRSPEED].copy(), mach=out[:, _MACH].copy(),
-        dynamic_pressure=out[:, _QBAR].copy(), alpha=out[:, _ALPHA].copy(), thrust=out[:, _THRUST].copy(),
+        t=float(t), state=states.copy(), phase=phases.copy(),
+        position_enu=out[:, _POS:_POS + 3], velocity_enu=out[:, _VEL_I:_VEL_I + 3],
+        velocity_body=out[:, _VEL_B:_VEL_B + 3], quaternion=out[:, _QUAT:_QUAT + 4],
+        omega_body=out[:, _OMEGA:_OMEGA + 3], omega_dot_body=out[:, _OMEGA_DOT:_OMEGA_DOT + 3],
+        accel_inertial=out[:, _ACC_I:_ACC_I + 3], specific_force_body=out[:, _SF_B:_SF_B + 3],
+        mass=out[:, _MASS], xcg=out[:, _XCG], xcg_rate=out[:, _XCG_RATE], altitude_agl=out[:, _AGL],
+        pressure=out[:, _P], temperature=out[:, _T], density=out[:, _RHO], speed_of_sound=out[:, _A],
+        wind_enu=out[:, _WIND:_WIND + 3], airspeed=out[:, _AIRSPEED], mach=out[:, _MACH],
+        dynamic_pressure=out[:, _QBAR], alpha=out[:, _ALPHA], thrust=out[:, _THRUST],
     )

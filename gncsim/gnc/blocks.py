@@ -54,12 +54,10 @@ class Schedule:
         self.rate_hz = rate_hz
         self.period = 1.0 / rate_hz
         self.count = 0
+        self.stride = 1
         self.last_time = -math.inf
-
-    @property
-    def next_time(self) -> float:
-        """Time of the next output, s."""
-        return self.count * self.period
+        #: Time of the next output, s (sample ``count`` of the grid ``k / rate_hz``; inf once stopped).
+        self.next_time = 0.0
 
     def is_due(self, t: float, tol: float = 1e-9) -> bool:
         """Whether the block must run at time ``t``."""
@@ -68,7 +66,24 @@ class Schedule:
     def advance(self, t: float) -> None:
         """Record an output at ``t`` and move to the next sample."""
         self.last_time = t
-        self.count += 1
+        self.count += self.stride
+        if self.next_time != math.inf:
+            self.next_time = self.count * self.period
+
+    def thin(self, rate_hz: float | None) -> None:
+        """Run at about ``rate_hz`` from now on, on the same grid: every m-th sample, m = round(rate / rate_hz).
+
+        ``None`` keeps the rate; 0 stops the block (its next output is never due). The instants stay
+        multiples of the original period, so a thinned block still runs together with the others.
+        """
+        if rate_hz is None:
+            return
+        if rate_hz <= 0.0:
+            self.next_time = math.inf
+            return
+        self.stride = max(1, round(self.rate_hz / float(rate_hz)))
+        self.count = -(-self.count // self.stride) * self.stride
+        self.next_time = self.count * self.period
 
 
 class Block:
@@ -94,6 +109,10 @@ class Block:
     kind: ClassVar[str] = "block"
     inputs: ClassVar[dict[str, type]] = {}
     outputs: ClassVar[dict[str, type]] = {}
+    #: Rate under the parachute, Hz, once every flight of the batch is in the 3-DOF descent (eq. (16)): None
+    #: keeps :attr:`rate_hz` (controllers and actuators stop: nothing acts under a parachute), 0 stops the
+    #: block. The loop thins the block's own sample grid (:meth:`Schedule.thin`).
+    descent_rate_hz: ClassVar[float | None] = None
 
     def __init__(self, name: str, rate_hz: float, sources: dict[str, str] | None = None):
         if not isinstance(name, str) or not name:
@@ -141,6 +160,7 @@ class TruthNavigation(Block):
     kind = "navigation"
     inputs = {"truth": PlantTruth}
     outputs = {"estimate": NavEstimate}
+    descent_rate_hz = 0.0  # the truth is in the log; under the parachute nothing reads an estimate
 
     def __init__(self, name: str = "navigation", rate_hz: float = 100.0, *, sources=None):
         super().__init__(name, rate_hz, sources)

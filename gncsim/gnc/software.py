@@ -10,6 +10,12 @@ gets one, or the loop is not built. The blocks then run in dependency order
 (sensors → navigation → controller → actuators, paper Fig. 1).
 
 :meth:`FlightSoftware.wiring` prints the graph with its rates.
+
+Under the parachute the 3-DOF descent (eq. (16)) has no attitude. Once every
+flight of the batch is in it, each block runs at its ``descent_rate_hz``
+(:func:`descent_rate`): the IMU and the magnetometer, which measure the
+attitude, stop; the GPS and the barometer go on, so navigation still has a
+position at landing; controllers and actuators stop.
 """
 
 from __future__ import annotations
@@ -22,10 +28,11 @@ from ..flight.truth import PlantTruth
 from .blocks import Block, Schedule
 from .messages import PLANT_INPUTS, BodyForceMoment, FinDeflections, Message
 
-__all__ = ["FlightSoftware", "WiringError", "Connection"]
+__all__ = ["FlightSoftware", "WiringError", "Connection", "descent_rate"]
 
 _KIND_ORDER = {"sensor": 0, "navigation": 1, "controller": 2, "actuator": 3}
 PLANT = "plant"
+_TRUTH = (PLANT, "truth")
 
 
 class WiringError(ValueError):
@@ -77,7 +84,8 @@ class FlightSoftware:
     order : list of Block
         Execution order at a sample instant.
     records : dict
-        ``{block name: [(t, {port: message}), ...]}`` when ``record`` is set.
+        ``{block name: [(t, {port: message}), ...]}`` when ``record`` is set; ``records["plant"]`` holds
+        ``(t, {"truth": PlantTruth})`` at every instant some block ran.
 
     Raises
     ------
@@ -199,44 +207,66 @@ class FlightSoftware:
         for b in self.blocks:
             b.reset(n)
         self.records = {}
-        return _LoopState({b.name: Schedule(b.rate_hz) for b in self.blocks}, {})
+        schedules = {b.name: Schedule(b.rate_hz) for b in self.blocks}
+        plan = []
+        for b in self.order:
+            wires = tuple((c.input, (c.producer, c.output)) for c in self.connections if c.consumer == b.name)
+            plan.append((b, schedules[b.name], wires, dict(b.outputs)))
+        return _LoopState(schedules, {}, plan)
 
     def next_time(self, state: "_LoopState") -> float:
         """The next sample instant of any block."""
         return min((s.next_time for s in state.schedules.values()), default=np.inf)
+
+    def runs_under_parachute(self) -> bool:
+        """Whether a navigation block runs in the descent (its rate there, :func:`descent_rate`, is not 0).
+
+        Sensors alone under the parachute feed nothing that is kept when no records are: the loop
+        (:func:`gncsim.flight.simulation.simulate`) then ends a flight's flight software at its parachute.
+        """
+        return any(getattr(b, "kind", "") not in ("sensor", "controller", "actuator") and descent_rate(b) != 0.0
+                   for b in self.blocks)
+
+    def enter_descent(self, state: "_LoopState") -> None:
+        """Every flight of the batch is under its parachute: every block runs at its descent rate from now on."""
+        for b, schedule, _, _ in state.plan:
+            schedule.thin(descent_rate(b))
 
     def step(self, state: "_LoopState", t: float, truth) -> bool:
         """Run every block due at ``t`` in order; returns whether any block ran.
 
         ``truth`` is the plant's :class:`~gncsim.flight.truth.PlantTruth` at ``t``
         (a callable returning it is accepted, so that it is computed only when
-        a block is due).
+        a block is due). With :attr:`record` set, ``records["plant"]`` gets the
+        truth of every instant some block ran.
         """
-        due = [b for b in self.order if state.schedules[b.name].is_due(t)]
-        if not due:
-            return False
-        if callable(truth):
-            truth = truth()
-        state.latest[(PLANT, "truth")] = truth
-        for b in due:
-            inputs = {}
-            for c in self.connections:
-                if c.consumer == b.name:
-                    inputs[c.input] = state.latest[(c.producer, c.output)]
-            out = b.step(t, inputs)
-            missing = set(b.outputs) - set(out)
-            if missing:
+        due_before = t + 1e-9
+        latest = state.latest
+        ran = False
+        for b, schedule, wires, declared in state.plan:
+            if schedule.next_time > due_before:
+                continue
+            if not ran:
+                ran = True
+                if callable(truth):
+                    truth = truth()
+                latest[_TRUTH] = truth
+                if self.record:
+                    self.records.setdefault(PLANT, []).append((t, {"truth": truth}))
+            out = b.step(t, {port: latest[key] for port, key in wires})
+            if len(out) < len(declared) or any(port not in out for port in declared):
+                missing = set(declared) - set(out)
                 raise RuntimeError(f"{_kind(b)} {b.name!r} did not produce its output(s) {sorted(missing)}")
             for port, msg in out.items():
-                want = b.outputs.get(port)
+                want = declared.get(port)
                 if want is None or not isinstance(msg, want):
                     raise RuntimeError(f"{_kind(b)} {b.name!r} returned {type(msg).__name__} on {port!r}; "
                                        f"it declares {getattr(want, '__name__', 'no such port')}")
-                state.latest[(b.name, port)] = msg
-            state.schedules[b.name].advance(t)
+                latest[(b.name, port)] = msg
+            schedule.advance(t)
             if self.record:
                 self.records.setdefault(b.name, []).append((t, dict(out)))
-        return True
+        return ran
 
     def plant_inputs(self, state: "_LoopState", n: int, n_fins: int) -> tuple[np.ndarray, np.ndarray]:
         """Fin deflections ``(N, n_fins)`` and body force/moment ``(N, 6)``: the sums of the latest messages."""
@@ -264,6 +294,19 @@ class FlightSoftware:
 class _LoopState:
     schedules: dict[str, Schedule]
     latest: dict[tuple[str, str], Message]
+    plan: list = field(default_factory=list)  # (block, schedule, ((port, source key), ...), outputs) in order
+
+
+def descent_rate(block) -> float | None:
+    """A block's rate under the parachute, Hz (:attr:`gncsim.gnc.blocks.Block.descent_rate_hz`).
+
+    None is the block's own rate, 0 a block that stops; a controller or an actuator that does not set
+    it stops (nothing acts under a parachute).
+    """
+    rate = getattr(block, "descent_rate_hz", None)
+    if rate is None and getattr(block, "kind", "") in ("controller", "actuator"):
+        return 0.0
+    return None if rate is None else float(rate)
 
 
 def _kind(block) -> str:
