@@ -27,7 +27,7 @@ from ..dynamics import layout as L
 from ..gnc.software import FlightSoftware
 from .log import BatchResult
 from .plant import Plant
-from .truth import truth_sample
+from .truth import N_TRUTH, advance_and_sample, truth_from_block, truth_sample
 
 __all__ = ["simulate"]
 
@@ -106,12 +106,19 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
         # the descent is kept: each flight, from the first sample instant it is under its parachute, is flown
         # to the end alone, in one compiled call, exactly as if it were the only flight of the batch.
         finish_alone = not software.record and not software.runs_under_parachute()
+        acts_on_plant = software.acts_on_plant
         finished = np.zeros(n, dtype=bool)
         descent = False
         t = 0.0
+        block = None  # the truth block at t, computed with the plant's step to t (None: compute it when needed)
+        params = plant.params
         while True:
-            ran = software.step(loop, t, lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm))
-            if ran and software.acts_on_plant:
+            if block is None:
+                truth = lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm)  # noqa: E731
+            else:
+                truth = lambda: truth_from_block(t, states, phases, block)  # noqa: E731
+            ran = software.step(loop, t, truth)
+            if ran and acts_on_plant:
                 delta, fm = software.plant_inputs(loop, n, plant.n_fins)
                 # nothing acts once a flight is under its parachute or down
                 off = phases >= L.DESCENT
@@ -120,14 +127,18 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
                 deltas[:] = delta
                 actuator_fm[:] = fm
             t_next = min(software.next_time(loop), t_stop)
-            running = run_to(t_next)
+            block = np.empty((n, N_TRUTH))
+            running = advance_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm,
+                                         logbuf, log_n, float(log_interval), block)
             t = t_next
             if running == 0 or t >= t_stop - 1e-12:
                 break
+            if phases[0] < L.DESCENT and n == 1:
+                continue  # (the common case of a single flight on ascent, without the batch's reductions)
             under = phases >= L.DESCENT
             if finish_alone:
                 new = under & ~finished
-                if np.any(new):
+                if new.any():
                     finished |= new
                     if np.all(finished):
                         deltas[:] = 0.0
@@ -136,13 +147,15 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
                         break
                     _finish(plant, np.flatnonzero(new), t_stop, states, phases, aux, events, deltas, logbuf,
                             log_n, float(log_interval))
-            elif not descent and np.all(under):
+                    block = None
+            elif not descent and under.all():
                 # every flight is under its parachute: the blocks go to their descent rates (IMU and
                 # magnetometer stop, GPS and barometer go on), the plant inputs are zero
                 descent = True
                 deltas[:] = 0.0
                 actuator_fm[:] = 0.0
                 software.enter_descent(loop)
+                block = None
                 if software.next_time(loop) == np.inf:
                     run_to(t_stop)
                     break

@@ -24,18 +24,21 @@ from numba import njit
 from ..dynamics import layout as L
 from ..dynamics.environment import atmosphere_at, wind_at
 from ..dynamics.forces import gravity_at
+from ..dynamics.kernel import advance
 from ..dynamics.frames import body_to_inertial, dcm_bi, inertial_to_body
 from ..dynamics.mass import cg_rate, mass_properties
 from ..dynamics.motion import D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_THRUST, N_DIAG, derivatives
 from ..dynamics.tables import flight_tables
 
-__all__ = ["PlantTruth", "truth_sample", "specific_force_body"]
+__all__ = ["PlantTruth", "truth_sample", "specific_force_body", "advance_and_sample", "truth_from_block", "N_TRUTH"]
 
 # columns of the compiled output
 _POS, _VEL_I, _VEL_B, _QUAT, _OMEGA, _OMEGA_DOT, _ACC_I, _SF_B = 0, 3, 6, 9, 13, 16, 19, 22
 _MASS, _XCG, _XCG_RATE, _AGL, _P, _T, _RHO, _A = 25, 26, 27, 28, 29, 30, 31, 32
 _WIND, _AIRSPEED, _MACH, _QBAR, _ALPHA, _THRUST = 33, 36, 37, 38, 39, 40
 _N_OUT = 41
+#: Columns of the compiled truth block (:func:`advance_and_sample`).
+N_TRUTH = _N_OUT
 
 
 @dataclass(frozen=True)
@@ -170,6 +173,37 @@ def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, ou
         r[_THRUST] = diag[D_THRUST] if phase == L.POWERED or phase == L.RAIL else 0.0
 
 
+@njit(cache=True)
+def advance_and_sample(t_target, states, phases, aux, events, params, tables, deltas, actuator_fm, log, log_n,
+                       log_interval, out):
+    """:func:`gncsim.dynamics.kernel.advance` to ``t_target``, then the truth block of every flight there.
+
+    One compiled call where the flight loop would make two (the plant's step to the next sample instant
+    and the truth the blocks due there read); ``out`` (N, N_TRUTH) is filled as :func:`truth_sample` fills
+    it. Returns the number of flights still running.
+    """
+    running = advance(t_target, states, phases, aux, events, params, tables, deltas, actuator_fm, log, log_n,
+                      log_interval)
+    _truth_batch(t_target, states, phases, aux, params, tables, deltas, actuator_fm, out)
+    return running
+
+
+def truth_from_block(t: float, states: np.ndarray, phases: np.ndarray, out: np.ndarray) -> PlantTruth:
+    """The :class:`PlantTruth` of a truth block ``out`` (N, N_TRUTH) at ``t``: its fields are read-only views of it."""
+    out.flags.writeable = False  # the fields are views of one block: no block may edit what the others read
+    return PlantTruth(
+        t=float(t), state=states.copy(), phase=phases.copy(),
+        position_enu=out[:, _POS:_POS + 3], velocity_enu=out[:, _VEL_I:_VEL_I + 3],
+        velocity_body=out[:, _VEL_B:_VEL_B + 3], quaternion=out[:, _QUAT:_QUAT + 4],
+        omega_body=out[:, _OMEGA:_OMEGA + 3], omega_dot_body=out[:, _OMEGA_DOT:_OMEGA_DOT + 3],
+        accel_inertial=out[:, _ACC_I:_ACC_I + 3], specific_force_body=out[:, _SF_B:_SF_B + 3],
+        mass=out[:, _MASS], xcg=out[:, _XCG], xcg_rate=out[:, _XCG_RATE], altitude_agl=out[:, _AGL],
+        pressure=out[:, _P], temperature=out[:, _T], density=out[:, _RHO], speed_of_sound=out[:, _A],
+        wind_enu=out[:, _WIND:_WIND + 3], airspeed=out[:, _AIRSPEED], mach=out[:, _MACH],
+        dynamic_pressure=out[:, _QBAR], alpha=out[:, _ALPHA], thrust=out[:, _THRUST],
+    )
+
+
 def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: np.ndarray,
                  deltas: np.ndarray, actuator_fm: np.ndarray | None = None) -> PlantTruth:
     """The truth of every flight of ``plant`` at time ``t``, computed in one compiled call.
@@ -213,17 +247,4 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
         actuator_fm = np.ascontiguousarray(actuator_fm, dtype=float)
     out = np.empty((n, _N_OUT))
     _truth_batch(float(t), states, phases, aux, plant.params, plant.tables, deltas, actuator_fm, out)
-    out.flags.writeable = False  # the fields are views of one block: no block may edit what the others read
-
-    # views of the fresh ``out`` block: one allocation per sample, nothing aliases the plant's arrays
-    return PlantTruth(
-        t=float(t), state=states.copy(), phase=phases.copy(),
-        position_enu=out[:, _POS:_POS + 3], velocity_enu=out[:, _VEL_I:_VEL_I + 3],
-        velocity_body=out[:, _VEL_B:_VEL_B + 3], quaternion=out[:, _QUAT:_QUAT + 4],
-        omega_body=out[:, _OMEGA:_OMEGA + 3], omega_dot_body=out[:, _OMEGA_DOT:_OMEGA_DOT + 3],
-        accel_inertial=out[:, _ACC_I:_ACC_I + 3], specific_force_body=out[:, _SF_B:_SF_B + 3],
-        mass=out[:, _MASS], xcg=out[:, _XCG], xcg_rate=out[:, _XCG_RATE], altitude_agl=out[:, _AGL],
-        pressure=out[:, _P], temperature=out[:, _T], density=out[:, _RHO], speed_of_sound=out[:, _A],
-        wind_enu=out[:, _WIND:_WIND + 3], airspeed=out[:, _AIRSPEED], mach=out[:, _MACH],
-        dynamic_pressure=out[:, _QBAR], alpha=out[:, _ALPHA], thrust=out[:, _THRUST],
-    )
+    return truth_from_block(t, states, phases, out)

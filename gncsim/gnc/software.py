@@ -212,11 +212,11 @@ class FlightSoftware:
         for b in self.order:
             wires = tuple((c.input, (c.producer, c.output)) for c in self.connections if c.consumer == b.name)
             plan.append((b, schedules[b.name], wires, dict(b.outputs)))
-        return _LoopState(schedules, {}, plan)
+        return _LoopState(schedules, {}, plan, list(schedules.values()))
 
     def next_time(self, state: "_LoopState") -> float:
         """The next sample instant of any block."""
-        return min((s.next_time for s in state.schedules.values()), default=np.inf)
+        return min([s.next_time for s in state.timeline], default=np.inf)
 
     def runs_under_parachute(self) -> bool:
         """Whether a navigation block runs in the descent (its rate there, :func:`descent_rate`, is not 0).
@@ -254,9 +254,10 @@ class FlightSoftware:
                 if self.record:
                     self.records.setdefault(PLANT, []).append((t, {"truth": truth}))
             out = b.step(t, {port: latest[key] for port, key in wires})
-            if len(out) < len(declared) or any(port not in out for port in declared):
+            if out.keys() != declared.keys():
                 missing = set(declared) - set(out)
-                raise RuntimeError(f"{_kind(b)} {b.name!r} did not produce its output(s) {sorted(missing)}")
+                if missing:
+                    raise RuntimeError(f"{_kind(b)} {b.name!r} did not produce its output(s) {sorted(missing)}")
             for port, msg in out.items():
                 want = declared.get(port)
                 if want is None or not isinstance(msg, want):
@@ -295,6 +296,7 @@ class _LoopState:
     schedules: dict[str, Schedule]
     latest: dict[tuple[str, str], Message]
     plan: list = field(default_factory=list)  # (block, schedule, ((port, source key), ...), outputs) in order
+    timeline: list = field(default_factory=list)  # the schedules, for the next instant
 
 
 def descent_rate(block) -> float | None:

@@ -23,12 +23,19 @@ import numpy as np
 from ...environment.atmosphere import G0, R_AIR
 from ...flight.truth import PlantTruth
 from ..messages import BarometerSample
-from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, quantise
+from . import kernels as K
+from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, per_flight
 
 __all__ = ["Barometer", "pressure_altitude", "pressure_altitude_slope"]
 
 _T0, _LAPSE, _P0 = 288.15, 0.0065, 101_325.0
 _EXPONENT = R_AIR * _LAPSE / G0
+
+
+def _scalar(value):
+    """A float, or one value per flight ((N,) array)."""
+    a = np.asarray(value, dtype=float)
+    return float(a) if a.ndim == 0 else a.reshape(-1).copy()
 
 
 def pressure_altitude(p) -> np.ndarray:
@@ -61,6 +68,8 @@ class Barometer(SensorBlock):
         Time constant of the first-order lag, s (0: none).
     reference_samples : int
         Number of pad samples averaged for the ground reference pressure.
+
+        The noise, bias, resolution and lag may be given per flight ((N,) arrays).
     seed : int or sequence of int
         The flights' seeds.
     """
@@ -73,39 +82,46 @@ class Barometer(SensorBlock):
                  resolution_pa: float = 0.0, lag_s: float = 0.0, reference_samples: int = 10, seed=0,
                  sources=None):
         super().__init__(name, rate_hz, seed=seed, sources=sources)
-        self.noise_pa, self.bias_pa = float(noise_pa), float(bias_pa)
-        self.resolution_pa, self.lag_s = float(resolution_pa), float(lag_s)
+        self.noise_pa, self.bias_pa = _scalar(noise_pa), _scalar(bias_pa)
+        self.resolution_pa, self.lag_s = _scalar(resolution_pa), _scalar(lag_s)
         self.reference_samples = int(reference_samples)
-        if self.noise_pa < 0 or self.resolution_pa < 0 or self.lag_s < 0 or self.reference_samples < 1:
+        if (np.any(self.noise_pa < 0) or np.any(self.resolution_pa < 0) or np.any(self.lag_s < 0)
+                or self.reference_samples < 1):
             raise ValueError(f"barometer {name!r}: noise, resolution and lag must not be negative, "
                              "and the reference needs at least one sample")
 
     def _reset_state(self, n):
-        self._filtered = None
+        self._first = True
+        self._filtered = np.zeros(n)
         self._ref_sum = np.zeros(n)
         self._ref_count = 0
         self.reference_pressure = np.full(n, np.nan)
+        lag = per_flight(self.lag_s, (), n, "lag_s")
+        gain = np.ones(n)
+        has_lag = lag > 0.0
+        gain[has_lag] = 1.0 - np.exp(-self.period / lag[has_lag])
+        self._arrays = (gain, per_flight(self.bias_pa, (), n, "bias_pa"), per_flight(self.noise_pa, (), n, "noise_pa"),
+                        per_flight(self.resolution_pa, (), n, "resolution_pa"))
+        self._eta = self.noise.stream(1)
 
     def step(self, t, inputs):
-        """One pressure sample and its altitude for every flight."""
+        """One pressure sample and its altitude for every flight (:func:`~.kernels.barometer_sample`)."""
         p = inputs["truth"].pressure
-        if self._filtered is None or self.lag_s == 0.0:
-            self._filtered = p.copy()
-        else:
-            self._filtered = self._filtered + (1.0 - math.exp(-self.period / self.lag_s)) * (p - self._filtered)
-        measured = quantise(self._filtered + self.bias_pa + self.noise_pa * self.noise.normal(1)[:, 0],
-                            self.resolution_pa)
-        if self._ref_count < self.reference_samples:
-            self._ref_sum += measured
+        use = self._ref_count < self.reference_samples
+        if use:
             self._ref_count += 1
-            self.reference_pressure = self._ref_sum / self._ref_count
-        altitude = pressure_altitude(measured) - pressure_altitude(self.reference_pressure)
+        measured, altitude = np.empty(self.n), np.empty(self.n)
+        gain, bias, noise, resolution = self._arrays
+        K.barometer_sample(p, self._filtered, self._first, gain, bias, noise, resolution, self._eta.next(), use,
+                           self._ref_sum, float(self._ref_count), self.reference_pressure, _EXPONENT, measured,
+                           altitude)
+        self._first = False
         return {"baro": BarometerSample(t, measured, altitude)}
 
     def measurement_covariance(self, pressure) -> np.ndarray:
         """R of the altitude at ``pressure`` (N,): (dh/dp)²(σ_p² + q²/12), (N, 1, 1), m²."""
         s = pressure_altitude_slope(pressure)
-        var = s * s * (self.noise_pa ** 2 + self.resolution_pa ** 2 / 12.0)
+        var = s * s * (np.asarray(self.noise_pa) ** 2 + np.asarray(self.resolution_pa) ** 2 / 12.0)
         return np.asarray(var, dtype=float).reshape(-1, 1, 1)
 
     def observation_matrix(self) -> np.ndarray:

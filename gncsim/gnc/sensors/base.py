@@ -21,7 +21,8 @@ import numpy as np
 
 from ..blocks import Block
 
-__all__ = ["ERROR_STATE", "N_ERROR_STATE", "FlightNoise", "SensorBlock", "dcm_bi_batch", "skew", "cross", "quantise"]
+__all__ = ["ERROR_STATE", "N_ERROR_STATE", "FlightNoise", "NormalStream", "SensorBlock", "dcm_bi_batch", "skew",
+           "cross", "quantise", "per_flight", "PerFlight"]
 
 #: Slices of the filter's error state.
 ERROR_STATE = {"position": slice(0, 3), "velocity": slice(3, 6), "attitude": slice(6, 9),
@@ -101,6 +102,44 @@ class FlightNoise:
         """One uniform draw in [0, 1) per flight: (N,)."""
         return np.array([g.random() for g in self.generators])
 
+    def stream(self, k: int, chunk: int = 256) -> "NormalStream":
+        """Standard normal draws, ``k`` per flight and sample, drawn ``chunk`` samples at a time."""
+        return NormalStream(self, k, chunk)
+
+
+class NormalStream:
+    """A sensor's standard normal draws, ``k`` per flight and sample, drawn ahead in chunks.
+
+    Each flight's generator fills ``chunk × k`` numbers at once; they are the numbers ``chunk``
+    successive calls of ``normal(k)`` would give (numpy draws a block element by element, in
+    order), so a sensor that takes all its per-sample normals from the stream reads the same noise
+    as one that draws them sample by sample. Nothing else may draw from the generators meanwhile.
+
+    Parameters
+    ----------
+    noise : FlightNoise
+        The flights' generators.
+    k : int
+        Draws per flight and sample.
+    chunk : int
+        Samples drawn at a time.
+    """
+
+    def __init__(self, noise: FlightNoise, k: int, chunk: int = 256):
+        self.noise, self.k, self.chunk = noise, int(k), int(chunk)
+        self._buffer = np.empty((noise.n, self.chunk, self.k))
+        self._next = self.chunk
+
+    def next(self) -> np.ndarray:
+        """The next sample's draws, (N, k) (a view: valid until the next call)."""
+        if self._next == self.chunk:
+            for g, row in zip(self.noise.generators, self._buffer):
+                g.standard_normal(out=row)
+            self._next = 0
+        j = self._next
+        self._next = j + 1
+        return self._buffer[:, j, :]
+
 
 class SensorBlock(Block):
     """Base of the sensor blocks: the per-flight seeds, the noise streams and the EKF interface.
@@ -156,8 +195,63 @@ class SensorBlock(Block):
         raise NotImplementedError
 
 
+class PerFlight(np.ndarray):
+    """An array whose leading axis is the flights of the batch (a parameter dispersed per flight, contract C3).
+
+    It behaves as the ndarray it is; the mark only removes the ambiguity of a per-flight scalar
+    in a batch of three against a per-axis triple. Make one with ``PerFlight.of(values)``.
+    """
+
+    @classmethod
+    def of(cls, values) -> "PerFlight":
+        """``values`` (N, ...) marked as one value per flight."""
+        return np.ascontiguousarray(values, dtype=float).view(cls)
+
+
+def per_flight(value, shape: tuple, n: int, what: str) -> np.ndarray:
+    """A parameter as one value per flight: ``value`` of shape ``shape`` (or a scalar) for all, or (N,) + shape.
+
+    Parameters
+    ----------
+    value : float or array_like
+        The parameter: a scalar, an array of ``shape``, a per-flight array of shape (n,) + ``shape``, or a
+        :class:`PerFlight` array of shape (n,) (one value per flight, the same on every axis of ``shape``).
+    shape : tuple
+        Shape of one flight's value (``()`` for a scalar, ``(3,)`` for a triad).
+    n : int
+        Number of flights.
+    what : str
+        The parameter's name, for the error.
+
+    Returns
+    -------
+    ndarray (n,) + shape
+        A new contiguous float array.
+
+    Raises
+    ------
+    ValueError
+        For any other shape.
+    """
+    shape = tuple(shape)
+    a = np.asarray(value, dtype=float)
+    if isinstance(value, PerFlight) and a.shape == (n,) and shape:
+        a = a.reshape((n,) + (1,) * len(shape))
+        return np.ascontiguousarray(np.broadcast_to(a, (n,) + shape)).view(np.ndarray).copy()
+    if not isinstance(value, PerFlight) and (a.ndim == 0 or a.shape == shape):
+        return np.ascontiguousarray(np.broadcast_to(a, (n,) + shape)).view(np.ndarray).copy()
+    if a.shape == (n,) + shape:
+        return np.array(a, dtype=float).view(np.ndarray)
+    raise ValueError(f"{what} has shape {a.shape}: give one value, {shape or 'a number'}, or one per flight "
+                     f"({(n,) + shape}) for a batch of {n}")
+
+
 def quantise(x: np.ndarray, resolution: float) -> np.ndarray:
-    """``x`` rounded to the nearest multiple of ``resolution`` (unchanged if it is 0)."""
-    if resolution <= 0.0:
-        return x
-    return np.round(x / resolution) * resolution
+    """``x`` rounded to the nearest multiple of ``resolution`` (unchanged where it is 0; per flight if (N,))."""
+    r = np.asarray(resolution, dtype=float)
+    if r.ndim == 0:
+        if r <= 0.0:
+            return x
+        return np.round(x / r) * r
+    r = r.reshape(r.shape + (1,) * (np.ndim(x) - r.ndim))
+    return np.where(r > 0.0, np.round(x / np.where(r > 0.0, r, 1.0)) * r, x)

@@ -18,10 +18,17 @@ import numpy as np
 
 from ...flight.truth import PlantTruth
 from ..messages import GpsFix
-from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, cross, dcm_bi_batch
+from . import kernels as K
+from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, cross, dcm_bi_batch, per_flight
 from .imu import lever_arm
 
 __all__ = ["Gps"]
+
+
+def _scalar(value):
+    """A float, or one value per flight ((N,) array)."""
+    a = np.asarray(value, dtype=float)
+    return float(a) if a.ndim == 0 else a.reshape(-1).copy()
 
 
 class Gps(SensorBlock):
@@ -47,6 +54,8 @@ class Gps(SensorBlock):
         Antenna station, m from the nose tip (None: at the CG).
     offset : (float, float)
         Antenna lateral position in body y and z, m.
+
+        The accuracies, output probability, latency and limits may be given per flight ((N,) arrays).
     seed : int or sequence of int
         The flights' seeds.
     """
@@ -60,17 +69,28 @@ class Gps(SensorBlock):
                  latency_s: float = 0.0, max_speed_mps: float = 515.0, max_altitude_m: float = 18_000.0,
                  station: float | None = None, offset=(0.0, 0.0), seed=0, sources=None):
         super().__init__(name, rate_hz, seed=seed, sources=sources)
-        self.sigma_position = np.array([horizontal_accuracy_m, horizontal_accuracy_m, vertical_accuracy_m], float)
-        self.sigma_velocity = float(velocity_accuracy_mps)
-        self.output_probability = float(output_probability)
-        self.latency_s = float(latency_s)
-        self.max_speed_mps, self.max_altitude_m = float(max_speed_mps), float(max_altitude_m)
+        h, v = _scalar(horizontal_accuracy_m), _scalar(vertical_accuracy_m)
+        self.sigma_position = (np.array([h, h, v], float) if np.ndim(h) == 0 and np.ndim(v) == 0
+                               else np.stack(np.broadcast_arrays(h, h, v), axis=-1))
+        self.sigma_velocity = _scalar(velocity_accuracy_mps)
+        self.output_probability = _scalar(output_probability)
+        self.latency_s = _scalar(latency_s)
+        self.max_speed_mps, self.max_altitude_m = _scalar(max_speed_mps), _scalar(max_altitude_m)
         self.station = None if station is None else float(station)
         self.offset = tuple(float(v) for v in offset)
-        if (np.any(self.sigma_position < 0) or self.sigma_velocity < 0 or not 0.0 <= self.output_probability <= 1.0
-                or self.latency_s < 0 or self.max_speed_mps <= 0 or len(self.offset) != 2):
+        if (np.any(self.sigma_position < 0) or np.any(self.sigma_velocity < 0)
+                or not np.all((0.0 <= self.output_probability) & (self.output_probability <= 1.0))
+                or np.any(self.latency_s < 0) or not np.all(self.max_speed_mps > 0) or len(self.offset) != 2):
             raise ValueError(f"GPS {name!r}: accuracies and latency must not be negative, the output probability "
                              "is in [0, 1] and the limits are positive")
+
+    def _reset_state(self, n):
+        self._arrays = (per_flight(self.latency_s, (), n, "latency_s"),
+                        per_flight(self.sigma_position, (3,), n, "horizontal/vertical accuracy"),
+                        per_flight(self.sigma_velocity, (), n, "velocity_accuracy_mps"),
+                        per_flight(self.output_probability, (), n, "output_probability"),
+                        per_flight(self.max_speed_mps, (), n, "max_speed_mps"),
+                        per_flight(self.max_altitude_m, (), n, "max_altitude_m"))
 
     def antenna(self, truth: PlantTruth) -> tuple[np.ndarray, np.ndarray]:
         """True antenna position and velocity, ENU, (N, 3) each."""
@@ -83,28 +103,27 @@ class Gps(SensorBlock):
         return p, v
 
     def step(self, t, inputs):
-        """One fix for every flight."""
+        """One fix for every flight (:func:`~.kernels.gps_sample`)."""
         truth = inputs["truth"]
-        p, v = self.antenna(truth)
-        lat = self.latency_s
-        if lat > 0.0:
-            a = truth.accel_inertial
-            p = p - v * lat + 0.5 * a * lat * lat
-            v = v - a * lat
         eta = self.noise.normal(6)
         u = self.noise.uniform()
-        p = p + self.sigma_position * eta[:, :3]
-        v = v + self.sigma_velocity * eta[:, 3:]
-        speed = np.linalg.norm(truth.velocity_enu, axis=1)
-        valid = (u < self.output_probability) & (speed <= self.max_speed_mps) & (
-            truth.position_enu[:, 2] <= self.max_altitude_m)
-        p[~valid] = np.nan
-        v[~valid] = np.nan
+        n = self.n
+        p, v, valid = np.empty((n, 3)), np.empty((n, 3)), np.empty(n, dtype=bool)
+        latency, sigma_p, sigma_v, prob, vmax, zmax = self._arrays
+        K.gps_sample(truth.position_enu, truth.velocity_enu, truth.quaternion, truth.omega_body, truth.xcg,
+                     truth.accel_inertial, self.station is not None,
+                     0.0 if self.station is None else self.station, self.offset[0], self.offset[1], latency,
+                     sigma_p, sigma_v, prob, vmax, zmax, eta, u, p, v, valid)
         return {"fix": GpsFix(t, p, v, valid)}
 
     def measurement_covariance(self) -> np.ndarray:
-        """R (6, 6): diag(σ_h², σ_h², σ_v², σ_vel², σ_vel², σ_vel²), m² and (m/s)²."""
-        return np.diag(np.concatenate([self.sigma_position, np.full(3, self.sigma_velocity)]) ** 2)
+        """R (6, 6): diag(σ_h², σ_h², σ_v², σ_vel², σ_vel², σ_vel²), m² and (m/s)²; (N, 6, 6) per flight."""
+        sv = np.asarray(self.sigma_velocity, dtype=float)
+        sp = self.sigma_position
+        if sp.ndim == 1 and sv.ndim == 0:
+            return np.diag(np.concatenate([sp, np.full(3, float(sv))]) ** 2)
+        sp, sv = np.broadcast_arrays(np.atleast_2d(sp), (sv.reshape(-1, 1) if sv.ndim else sv) * np.ones((1, 3)))
+        return (np.concatenate([sp, sv], axis=1) ** 2)[:, :, None] * np.eye(6)
 
     def observation_matrix(self) -> np.ndarray:
         """H (6, 15): position and velocity errors observed directly."""

@@ -34,7 +34,8 @@ import numpy as np
 
 from ...flight.truth import PlantTruth
 from ..messages import ImuSample
-from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, cross, quantise
+from . import kernels as K
+from .base import ERROR_STATE, N_ERROR_STATE, PerFlight, SensorBlock, cross, per_flight
 
 __all__ = ["InertialErrors", "Imu", "lever_arm", "imu_specific_force", "DEG", "SQRT_HOUR"]
 
@@ -45,11 +46,24 @@ SQRT_HOUR = 60.0
 
 
 def _triple(value, what: str) -> np.ndarray:
-    a = np.asarray(value, dtype=float)
-    a = np.broadcast_to(a, (3,)).astype(float) if a.ndim == 0 or a.shape == (1,) else a
-    if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise ValueError(f"{what} must be a finite number or three numbers, got {value!r}")
+    """A per-axis parameter: three numbers (one number for all axes), or (N, 3) / a PerFlight (N,) per flight."""
+    if isinstance(value, PerFlight) and value.ndim == 1:
+        a = PerFlight.of(np.broadcast_to(np.asarray(value)[:, None], (value.shape[0], 3)))
+    else:
+        a = np.asarray(value, dtype=float)
+        if a.ndim == 0 or a.shape == (1,):
+            a = np.broadcast_to(a.reshape(()), (3,)).astype(float)
+    if not (a.shape == (3,) or (a.ndim == 2 and a.shape[1] == 3)) or not np.all(np.isfinite(a)):
+        raise ValueError(f"{what} must be a finite number or three numbers (or one triple per flight), got {value!r}")
     return a
+
+
+def _scalar(value):
+    """A scalar parameter: a float, or one value per flight (a PerFlight (N,) array)."""
+    a = np.asarray(value, dtype=float)
+    if a.ndim == 0:
+        return float(a)
+    return PerFlight.of(a.reshape(-1))
 
 
 @dataclass(frozen=True)
@@ -85,9 +99,12 @@ class InertialErrors:
     def __post_init__(self):
         for f in ("scale_factor", "bias", "random_walk", "bias_instability"):
             object.__setattr__(self, f, _triple(getattr(self, f), f))
+        for f in ("bias_correlation_time", "range", "resolution"):
+            object.__setattr__(self, f, _scalar(getattr(self, f)))
         if np.any(self.random_walk < 0) or np.any(self.bias_instability < 0):
             raise ValueError("noise densities and bias instabilities must not be negative")
-        if not self.bias_correlation_time > 0 or not self.range > 0 or self.resolution < 0:
+        if (not np.all(self.bias_correlation_time > 0) or not np.all(self.range > 0)
+                or np.any(self.resolution < 0) or np.any(np.isnan(self.range))):
             raise ValueError("the correlation time and range must be positive and the resolution not negative")
 
     @classmethod
@@ -97,7 +114,8 @@ class InertialErrors:
         return cls(_triple(scale_factor, "scale_factor"), _triple(bias_deg_per_s, "bias") * DEG,
                    _triple(arw_deg_per_rt_h, "arw") * DEG / SQRT_HOUR,
                    _triple(bias_instability_deg_per_h, "bias_instability") * DEG / 3600.0,
-                   float(bias_correlation_time_s), float(range_deg_per_s) * DEG, float(resolution_deg_per_s) * DEG)
+                   _scalar(bias_correlation_time_s), _scalar(range_deg_per_s) * DEG,
+                   _scalar(resolution_deg_per_s) * DEG)
 
     @classmethod
     def accelerometer(cls, *, scale_factor=0.0, bias_mps2=0.0, vrw_mps_per_rt_h=0.0, bias_instability_mps2=0.0,
@@ -105,11 +123,23 @@ class InertialErrors:
         """Accelerometer errors from data-sheet units: m/s², m/s/√h."""
         return cls(_triple(scale_factor, "scale_factor"), _triple(bias_mps2, "bias"),
                    _triple(vrw_mps_per_rt_h, "vrw") / SQRT_HOUR, _triple(bias_instability_mps2, "bias_instability"),
-                   float(bias_correlation_time_s), float(range_mps2), float(resolution_mps2))
+                   _scalar(bias_correlation_time_s), _scalar(range_mps2), _scalar(resolution_mps2))
 
     def white_sigma(self, period: float) -> np.ndarray:
         """Standard deviation of the white noise of one sample, ``random_walk / √Δt`` (eqs. (22), (24))."""
         return self.random_walk / math.sqrt(period)
+
+    def coefficients(self, period: float, n: int) -> np.ndarray:
+        """The per-flight coefficient block (n, 7, 3) of :func:`gncsim.gnc.sensors.kernels.imu_sample`."""
+        c = np.empty((n, K.IMU_N_COEF, 3))
+        c[:, K.IMU_GAIN] = per_flight(1.0 + self.scale_factor, (3,), n, "scale_factor")
+        c[:, K.IMU_BIAS] = per_flight(self.bias, (3,), n, "bias")
+        c[:, K.IMU_SIGMA] = per_flight(self.white_sigma(period), (3,), n, "random_walk")
+        c[:, K.IMU_BIAS_INSTABILITY] = per_flight(self.bias_instability, (3,), n, "bias_instability")
+        c[:, K.IMU_CORRELATION_TIME] = per_flight(self.bias_correlation_time, (3,), n, "bias_correlation_time")
+        c[:, K.IMU_RANGE] = per_flight(self.range, (3,), n, "range")
+        c[:, K.IMU_RESOLUTION] = per_flight(self.resolution, (3,), n, "resolution")
+        return c
 
 
 def lever_arm(xcg: np.ndarray, station: float, offset) -> np.ndarray:
@@ -163,7 +193,12 @@ class Imu(SensorBlock):
         Lateral mounting position in body y and z, m.
     gyro, accelerometer : InertialErrors or dict
         Errors of each triad (a dict holds the keyword arguments of :meth:`InertialErrors.gyro` /
-        :meth:`InertialErrors.accelerometer`, in data-sheet units).
+        :meth:`InertialErrors.accelerometer`, in data-sheet units). Every error may be given per flight
+        ((N, 3) for a triad, (N,) for the correlation time, range and resolution).
+
+    Notes
+    -----
+    Under the parachute the IMU stops (``descent_rate_hz = 0``): the 3-DOF descent has no attitude.
     seed : int or sequence of int
         The flights' seeds (:class:`~gncsim.gnc.sensors.base.SensorBlock`).
     """
@@ -171,6 +206,8 @@ class Imu(SensorBlock):
     inputs = {"truth": PlantTruth}
     outputs = {"imu": ImuSample}
     measurement_size = 6
+    #: Silent under the parachute: the 3-DOF descent (eq. (16)) has no attitude to measure.
+    descent_rate_hz = 0.0
 
     def __init__(self, name: str = "imu", rate_hz: float = 100.0, *, station: float, offset=(0.0, 0.0),
                  gyro=None, accelerometer=None, seed=0, sources=None):
@@ -184,37 +221,34 @@ class Imu(SensorBlock):
                               else InertialErrors.accelerometer(**(accelerometer or {})))
 
     def _reset_state(self, n):
-        self._bias_walk = {}
+        walks = {}
         for key, e in (("gyro", self.gyro), ("accel", self.accelerometer)):
             if np.any(e.bias_instability > 0):
-                self._bias_walk[key] = self.noise.normal(3) * e.bias_instability
+                walks[key] = np.ascontiguousarray(self.noise.normal(3) * e.bias_instability, dtype=float)
+        self._bias_walk = walks
+        self._walks = (walks.get("gyro", np.zeros((n, 3))), walks.get("accel", np.zeros((n, 3))))
+        self._coef = (self.gyro.coefficients(self.period, n), self.accelerometer.coefficients(self.period, n))
+        self._eta = self.noise.stream(6 + 3 * len(walks))
         self._last_t = None
 
-    def _triad(self, key, e: InertialErrors, x, eta, dt):
-        out = (1.0 + e.scale_factor) * x + e.bias + e.white_sigma(self.period) * eta
-        walk = self._bias_walk.get(key)
-        if walk is not None:
-            phi = math.exp(-dt / e.bias_correlation_time)
-            walk *= phi
-            walk += e.bias_instability * math.sqrt(1.0 - phi * phi) * self.noise.normal(3)
-            out = out + walk
-        return quantise(np.clip(out, -e.range, e.range), e.resolution)
-
     def step(self, t, inputs):
-        """One sample of both triads for every flight."""
+        """One sample of both triads for every flight (one compiled call, :func:`~.kernels.imu_sample`)."""
         truth = inputs["truth"]
-        eta = self.noise.normal(6)
         dt = self.period if self._last_t is None else max(t - self._last_t, 0.0)
         self._last_t = t
-        rate = self._triad("gyro", self.gyro, truth.omega_body, eta[:, :3], dt)
-        force = self._triad("accel", self.accelerometer, imu_specific_force(truth, self.station, self.offset),
-                            eta[:, 3:], dt)
-        return {"imu": ImuSample(t, rate, force)}
+        out = np.empty((self.n, 6))
+        K.imu_sample(truth.omega_body, truth.omega_dot_body, truth.specific_force_body, truth.xcg, truth.xcg_rate,
+                     self.station, self.offset[0], self.offset[1], self._coef[0], self._coef[1], self._eta.next(),
+                     self._walks[0], self._walks[1], "gyro" in self._bias_walk, "accel" in self._bias_walk, dt, out)
+        return {"imu": ImuSample(t, out[:, :3], out[:, 3:])}
 
     def measurement_covariance(self) -> np.ndarray:
-        """R of one sample: diag(σ_g², σ_a²) of the white noise, (6, 6), (rad/s)² and (m/s²)²."""
-        return np.diag(np.concatenate([self.gyro.white_sigma(self.period),
-                                       self.accelerometer.white_sigma(self.period)]) ** 2)
+        """R of one sample: diag(σ_g², σ_a²) of the white noise, (6, 6), (rad/s)² and (m/s²)²; (N, 6, 6) per flight."""
+        s = np.concatenate(np.broadcast_arrays(self.gyro.white_sigma(self.period),
+                                               self.accelerometer.white_sigma(self.period)), axis=-1) ** 2
+        if s.ndim == 1:
+            return np.diag(s)
+        return s[:, :, None] * np.eye(6)
 
     def observation_matrix(self) -> np.ndarray:
         """H (6, 15): the sample's sensitivity to the error state, the gyro and accelerometer bias errors."""
@@ -224,5 +258,5 @@ class Imu(SensorBlock):
         return h
 
     def process_noise_density(self) -> np.ndarray:
-        """Spectral densities (ARW², VRW²) the filter's propagation uses: (6,), rad²/s and m²/s³."""
-        return np.concatenate([self.gyro.random_walk, self.accelerometer.random_walk]) ** 2
+        """Spectral densities (ARW², VRW²) the filter's propagation uses: (6,), rad²/s and m²/s³; (N, 6) per flight."""
+        return np.concatenate(np.broadcast_arrays(self.gyro.random_walk, self.accelerometer.random_walk), axis=-1) ** 2

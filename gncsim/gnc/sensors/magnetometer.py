@@ -26,7 +26,8 @@ import numpy as np
 
 from ...flight.truth import PlantTruth
 from ..messages import MagnetometerSample
-from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, dcm_bi_batch, quantise, skew
+from . import kernels as K
+from .base import ERROR_STATE, N_ERROR_STATE, PerFlight, SensorBlock, dcm_bi_batch, per_flight, skew
 
 __all__ = ["WMM_EPOCHS", "decimal_year", "magnetic_model_for", "check_magnetic_model", "WorldMagneticField",
            "Magnetometer", "compensate", "distort"]
@@ -35,6 +36,8 @@ __all__ = ["WMM_EPOCHS", "decimal_year", "magnetic_model_for", "check_magnetic_m
 WMM_EPOCHS = ((2010.0, "WMM_2010.COF"), (2015.0, "WMM_2015v2.COF"), (2020.0, "WMM_2020.COF"),
               (2025.0, "WMM_2025.COF"))
 _ALT_RANGE_KM = (-1.0, 850.0)
+_MODELS: dict = {}  # pygeomag models by coefficient file
+_CELLS: dict = {}  # the World Magnetic Model field of each visited cell, by site, date, grid and model
 
 
 def decimal_year(date: dt.datetime) -> float:
@@ -97,8 +100,13 @@ class WorldMagneticField:
         self.latitude, self.longitude, self.elevation = float(latitude), float(longitude), float(elevation)
         self.year = decimal_year(date)
         self.grid_m = float(grid_m)
-        self._model = GeoMag(coefficients_file=str(Path("wmm") / magnetic_model_for(date)))
-        self._cache: dict[tuple[int, int, int], np.ndarray] = {}
+        name = magnetic_model_for(date)
+        if name not in _MODELS:
+            _MODELS[name] = GeoMag(coefficients_file=str(Path("wmm") / name))
+        self._model = _MODELS[name]
+        # the held values of the cells, shared by every sensor of the same site, date and grid in the process
+        key = (self.latitude, self.longitude, self.elevation, self.year, self.grid_m, name)
+        self._cache: dict[tuple[int, int, int], tuple] = _CELLS.setdefault(key, {})
 
     def at_geodetic(self, latitude: float, longitude: float, height_m: float) -> np.ndarray:
         """The field (E, N, U), nT, at a geodetic position."""
@@ -115,16 +123,28 @@ class WorldMagneticField:
 
     def field_enu(self, position_enu: np.ndarray) -> np.ndarray:
         """The field at every position (N, 3) (ENU from the launch point, z above sea level), nT, (N, 3)."""
-        out = np.empty((position_enu.shape[0], 3))
-        for i, (e, n, z) in enumerate(position_enu):
-            up = z - self.elevation
-            key = (round(e / self.grid_m), round(n / self.grid_m), round(up / self.grid_m))
-            b = self._cache.get(key)
+        g, elevation, cache = self.grid_m, self.elevation, self._cache
+        rows = []
+        for e, n, z in position_enu.tolist():
+            key = (round(e / g), round(n / g), round((z - elevation) / g))
+            b = cache.get(key)
             if b is None:
-                b = self.at_enu(key[0] * self.grid_m, key[1] * self.grid_m, key[2] * self.grid_m)
-                self._cache[key] = b
-            out[i] = b
-        return out
+                b = tuple(self.at_enu(key[0] * g, key[1] * g, key[2] * g).tolist())
+                cache[key] = b
+            rows.append(b)
+        return np.array(rows, dtype=float).reshape(-1, 3)
+
+
+def _vector(value, what: str) -> np.ndarray:
+    """A body-axis vector parameter: one number for all axes, three numbers, or (N, 3) / PerFlight (N,) per flight."""
+    a = np.asarray(value, dtype=float)
+    if isinstance(value, PerFlight) and a.ndim == 1:
+        return PerFlight.of(np.broadcast_to(a[:, None], (a.shape[0], 3)))
+    if a.ndim == 0 or a.shape == (1,):
+        return np.full(3, float(a.reshape(())))
+    if a.shape == (3,) or (a.ndim == 2 and a.shape[1] == 3):
+        return a.copy()
+    raise ValueError(f"{what} must be one number, three numbers or one triple per flight, got shape {a.shape}")
 
 
 def distort(field_body: np.ndarray, soft_iron: np.ndarray, hard_iron: np.ndarray,
@@ -162,6 +182,9 @@ class Magnetometer(SensorBlock):
         σ of the white noise m_i, nT.
     resolution_nT : float
         Output quantum, nT (0: none).
+
+        The soft-iron matrix may be given per flight (N, 3, 3), the vectors (N, 3), the noise and
+        resolution (N,) (as :class:`~gncsim.gnc.sensors.base.PerFlight` for the noise).
     field_grid_m : float
         Cell size of the held World Magnetic Model field, m.
     seed : int or sequence of int
@@ -171,6 +194,8 @@ class Magnetometer(SensorBlock):
     inputs = {"truth": PlantTruth}
     outputs = {"mag": MagnetometerSample}
     measurement_size = 3
+    #: Silent under the parachute: the 3-DOF descent (eq. (16)) has no attitude to measure the field in.
+    descent_rate_hz = 0.0
 
     def __init__(self, name: str = "mag", rate_hz: float = 50.0, *, latitude: float, longitude: float,
                  elevation: float, date: dt.datetime, soft_iron=None, hard_iron_nT=(0.0, 0.0, 0.0),
@@ -178,19 +203,32 @@ class Magnetometer(SensorBlock):
                  seed=0, sources=None):
         super().__init__(name, rate_hz, seed=seed, sources=sources)
         self.soft_iron = np.eye(3) if soft_iron is None else np.asarray(soft_iron, dtype=float)
-        if self.soft_iron.shape != (3, 3) or not np.all(np.isfinite(self.soft_iron)):
+        if self.soft_iron.shape[-2:] != (3, 3) or self.soft_iron.ndim > 3 or not np.all(np.isfinite(self.soft_iron)):
             raise ValueError(f"magnetometer {name!r}: soft_iron must be a finite 3x3 matrix")
-        if np.linalg.cond(self.soft_iron) > 1e8:
+        cond = np.max(np.linalg.cond(self.soft_iron))
+        if cond > 1e8:
             raise ValueError(f"magnetometer {name!r}: the soft-iron matrix is singular (condition number "
-                             f"{np.linalg.cond(self.soft_iron):.3g})")
+                             f"{cond:.3g})")
         self.soft_iron_inverse = np.linalg.inv(self.soft_iron)
-        self.hard_iron = np.asarray(hard_iron_nT, dtype=float).reshape(3)
-        self.disturbance = np.asarray(disturbance_nT, dtype=float).reshape(3)
-        self.sigma = np.broadcast_to(np.asarray(noise_nT, dtype=float), (3,)).copy()
-        self.resolution = float(resolution_nT)
-        if np.any(self.sigma < 0) or self.resolution < 0:
+        self.hard_iron = _vector(hard_iron_nT, "hard_iron_nT")
+        self.disturbance = _vector(disturbance_nT, "disturbance_nT")
+        self.sigma = _vector(noise_nT, "noise_nT")
+        r = np.asarray(resolution_nT, dtype=float)
+        self.resolution = float(r) if r.ndim == 0 else r.reshape(-1)
+        if np.any(self.sigma < 0) or np.any(self.resolution < 0):
             raise ValueError(f"magnetometer {name!r}: noise and resolution must not be negative")
         self.earth = WorldMagneticField(latitude, longitude, elevation, date, field_grid_m)
+
+    def _reset_state(self, n):
+        inv = self.soft_iron_inverse
+        self._arrays = (per_flight(self.disturbance, (3,), n, "disturbance_nT"),
+                        np.ascontiguousarray(np.broadcast_to(inv, (n, 3, 3)) if inv.ndim == 2 else inv, dtype=float),
+                        per_flight(self.hard_iron, (3,), n, "hard_iron_nT"), per_flight(self.sigma, (3,), n, "noise_nT"),
+                        per_flight(self.resolution, (), n, "resolution_nT"))
+        if self._arrays[1].shape != (n, 3, 3):
+            raise ValueError(f"magnetometer {self.name!r} has {self._arrays[1].shape[0]} soft-iron matrices for a "
+                             f"batch of {n}")
+        self._eta = self.noise.stream(3)
 
     def true_field_body(self, truth: PlantTruth) -> np.ndarray:
         """The Earth field in the body frame, C_BI m_E, nT, (N, 3)."""
@@ -198,19 +236,28 @@ class Magnetometer(SensorBlock):
         return np.einsum("nij,nj->ni", dcm_bi_batch(truth.quaternion), m_i)
 
     def step(self, t, inputs):
-        """One raw (uncompensated) sample of eq. (25) for every flight."""
-        m = (self.true_field_body(inputs["truth"]) + self.disturbance) @ self.soft_iron_inverse.T + self.hard_iron
-        m = m + self.sigma * self.noise.normal(3)
-        return {"mag": MagnetometerSample(t, quantise(m, self.resolution))}
+        """One raw (uncompensated) sample of eq. (25) for every flight (:func:`~.kernels.magnetometer_sample`)."""
+        truth = inputs["truth"]
+        out = np.empty((self.n, 3))
+        d, inv, b, sigma, q = self._arrays
+        K.magnetometer_sample(self.earth.field_enu(truth.position_enu), truth.quaternion, d, inv, b, sigma, q,
+                              self._eta.next(), out)
+        return {"mag": MagnetometerSample(t, out)}
 
     def compensate(self, measured: np.ndarray) -> np.ndarray:
-        """Eq. (26) with this sensor's S_I and b_HI."""
-        return compensate(measured, self.soft_iron, self.hard_iron)
+        """Eq. (26) with this sensor's S_I and b_HI (per flight when they are)."""
+        if self.soft_iron.ndim == 2:
+            return compensate(measured, self.soft_iron, self.hard_iron)
+        return np.einsum("nij,nj->ni", self.soft_iron, measured - self.hard_iron)
 
     def measurement_covariance(self) -> np.ndarray:
-        """R (3, 3) of the compensated field: S_I diag(σ² + q²/12) S_Iᵀ, nT²."""
-        d = np.diag(self.sigma ** 2 + self.resolution ** 2 / 12.0)
-        return self.soft_iron @ d @ self.soft_iron.T
+        """R (3, 3) of the compensated field: S_I diag(σ² + q²/12) S_Iᵀ, nT²; (N, 3, 3) when a term is per flight."""
+        q = np.asarray(self.resolution, dtype=float)
+        var = self.sigma ** 2 + (q[:, None] if q.ndim else q) ** 2 / 12.0
+        if var.ndim == 1 and self.soft_iron.ndim == 2:
+            return self.soft_iron @ np.diag(var) @ self.soft_iron.T
+        d = var[..., :, None] * np.eye(3)
+        return self.soft_iron @ d @ np.swapaxes(self.soft_iron, -1, -2)
 
     def observation_matrix(self, field_body_estimate: np.ndarray) -> np.ndarray:
         """H (N, 3, 15) of the compensated field: [m̂_B×] on the attitude error.

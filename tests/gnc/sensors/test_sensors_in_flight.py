@@ -59,12 +59,22 @@ def test_the_sensors_do_not_change_the_flight(flown, calisto_result):
 
 
 def test_every_sensor_samples_at_its_rate(flown):
-    _, _, sw, _, result = flown
+    """GPS and barometer sample to landing; the IMU and the magnetometer, which measure the attitude the 3-DOF
+    descent does not have, sample up to the parachute (the last instant before the descent)."""
+    from gncsim.dynamics import layout as L
+
+    _, _, sw, probe, result = flown
     t_end = result.summary()["landing_time_s"]
-    for name, rate in (("imu", 100), ("barometer", 50), ("gps", 10), ("magnetometer", 50)):
+    t_descent = min(t for t, truth in probe.truths.items() if truth.phase[0] >= L.DESCENT)
+    assert t_descent < t_end - 100.0
+    for name, rate, last in (("imu", 100, t_descent), ("barometer", 50, t_end), ("gps", 10, t_end),
+                             ("magnetometer", 50, t_descent)):
         t = np.array([s for s, _ in sw.records[name]])
         np.testing.assert_allclose(np.diff(t), 1.0 / rate, atol=1e-9)
-        assert t[-1] == pytest.approx(t_end, abs=1.0 / rate + 1e-9)
+        if last == t_end:
+            assert t[-1] == pytest.approx(t_end, abs=1.0 / rate + 1e-9)
+        else:
+            assert last - 1.0 / rate - 1e-9 <= t[-1] < last
 
 
 def test_accelerometer_on_the_rail_at_ignition_reads_gravity_with_its_errors(flown):
@@ -112,7 +122,8 @@ def test_magnetometer_compensated_recovers_the_field_in_flight(flown):
 
 def test_a_flight_reads_the_same_noise_alone_and_in_a_batch(flown):
     loaded, model, sw, _, _ = flown
-    batch_sw = build_flight_software(loaded, model, seeds=[7, 2026])
+    # the same blocks as the single flight (its probe too: the sample instants of the descent are the same)
+    batch_sw = FlightSoftware(build_flight_software(loaded, model, seeds=[7, 2026]).blocks + [TruthRecorder("probe", 100.0)])
     simulate(build_plant(model, 2), batch_sw, log=False)
     for name, port, field in (("imu", "imu", "specific_force"), ("gps", "fix", "position_enu"),
                               ("barometer", "baro", "pressure")):
