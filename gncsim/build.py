@@ -452,11 +452,12 @@ def _block_error(loaded: LoadedRocket, exc: Exception, cfg, *path) -> GncsimInpu
 
 
 def _servo_params(cfg) -> dict:
+    # np.radians: a Monte Carlo batch passes per-flight arrays for dispersed fields (contract C3)
     return dict(order=cfg.order, time_constant=cfg.time_constant, natural_frequency=cfg.natural_frequency,
                 damping=cfg.damping,
-                rate_limit=math.inf if cfg.rate_limit_deg is None else math.radians(cfg.rate_limit_deg),
-                max_deflection=math.radians(cfg.max_deflection_deg), deadband=math.radians(cfg.deadband_deg),
-                backlash=math.radians(cfg.backlash_deg), resolution=math.radians(cfg.resolution_deg),
+                rate_limit=math.inf if cfg.rate_limit_deg is None else np.radians(cfg.rate_limit_deg),
+                max_deflection=np.radians(cfg.max_deflection_deg), deadband=np.radians(cfg.deadband_deg),
+                backlash=np.radians(cfg.backlash_deg), resolution=np.radians(cfg.resolution_deg),
                 internal_rate_hz=cfg.internal_rate_hz)
 
 

@@ -7,8 +7,10 @@ table, :func:`gncsim.flight.parameters.apply_values`), groups the samples that
 can share a plant (:meth:`~gncsim.flight.plant.Plant.batch_key`; each keeps its
 own row, table set and fin cant) into one :class:`~gncsim.flight.plant.Plant`,
 flies each group with one :func:`~gncsim.flight.simulation.simulate` call, and
-returns the results as columns. A sample that cannot be built or that fails in flight is
-recorded with its reason; it never stops the others.
+returns the results as columns. A rocket with sensors, navigation, a controller or actuators
+flies them (:mod:`.software`): one flight software per plant, each flight with its own
+sensor-noise seed and its own values of the dispersed flight-software fields. A sample that cannot
+be built or that fails in flight is recorded with its reason; it never stops the others.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from ..flight.log import SUMMARY_KEYS, FlightLog
 from ..flight.parameters import apply_values, pack_params
 from ..flight.plant import Plant
 from ..flight.simulation import simulate
+from .software import batch_flight_software, block_metrics, check_software_values, metric_columns
 
 __all__ = ["OUTCOME_KEYS", "evaluate_batch", "fly_logged"]
 
@@ -109,6 +112,10 @@ def _prepare(study, values: np.ndarray, seeds: np.ndarray):
                 reasons[i] = f"model could not be built: {type(exc).__name__}: {exc}"
                 continue
             rows[i] = pack_params(model_i)
+        problem = check_software_values(study, values[i])
+        if problem:
+            reasons[i] = f"flight software with the sampled values is invalid: {problem}"
+            continue
         row_values = {p.name: float(values[i, j]) for j, p in enumerate(params) if p.parameter.kind == "row"}
         problem = apply_values(rows[i], row_values, model_i)
         if problem:
@@ -125,22 +132,29 @@ def _prepare(study, values: np.ndarray, seeds: np.ndarray):
             plant.draw_turbulence(flight_seeds)  # once, for the sampled rows
         else:
             plant = Plant.from_models(models, flight_seeds, params=rows[members])
-        plants.append((plant, members))
+        plants.append((plant, members, models[0]))
     return plants, reasons
 
 
-def _fly(plant, members, out, reasons, log):
+def _fly(study, plant, members, model, values, seeds, reasons, log):
+    """Fly one plant with its flight software; ``[(result, software, k, i)]`` for each flight k (sample i)."""
     try:
-        res = simulate(plant, log=log, log_interval=1.0 if log else None)
+        software = batch_flight_software(study, model, values[members], seeds[members])
+    except Exception as exc:
+        for i in members:
+            reasons[i] = f"flight software could not be built: {type(exc).__name__}: {exc}"
+        return []
+    try:
+        res = simulate(plant, software, log=log, log_interval=1.0 if log else None)
     except Exception as exc:
         if len(members) == 1:
             reasons[members[0]] = f"simulation error: {type(exc).__name__}: {exc}"
             return []
         results = []
         for k, i in enumerate(members):
-            results += _fly(plant.select([k]), [i], out, reasons, log)
+            results += _fly(study, plant.select([k]), [i], model, values, seeds, reasons, log)
         return results
-    return [(res, k, i) for k, i in enumerate(members)]
+    return [(res, software, k, i) for k, i in enumerate(members)]
 
 
 def evaluate_batch(study, indices, values: np.ndarray, seeds) -> dict[str, np.ndarray]:
@@ -161,20 +175,24 @@ def evaluate_batch(study, indices, values: np.ndarray, seeds) -> dict[str, np.nd
     -------
     dict of ndarray
         Columns ``sample``, one per parameter, ``turbulence_seed``, ``status`` ('ok' or 'failed'),
-        ``reason`` and every :data:`OUTCOME_KEYS` (NaN where undefined).
+        ``reason``, every :data:`OUTCOME_KEYS` and the flight-software blocks' metrics
+        ``<block>.<key>`` (contract C1, :func:`~.software.metric_columns`) (NaN where undefined).
     """
     indices = np.asarray(indices, dtype=np.int64)
     values = np.asarray(values, dtype=float).reshape(len(indices), len(study.parameters))
     seeds = np.asarray(seeds, dtype=np.int64)
     m = len(indices)
-    out = {k: np.full(m, np.nan) for k in OUTCOME_KEYS}
+    out = {k: np.full(m, np.nan) for k in OUTCOME_KEYS + tuple(metric_columns(study))}
     plants, reasons = _prepare(study, values, seeds)
-    for plant, members in plants:
-        for res, k, i in _fly(plant, members, out, reasons, log=False):
+    for plant, members, model in plants:
+        for res, software, k, i in _fly(study, plant, members, model, values, seeds, reasons, log=False):
             s = res.summary(k)
             for key in OUTCOME_KEYS:
                 v = s.get(key)
                 out[key][i] = math.nan if v is None else float(v)
+            for key, v in block_metrics(software, k).items():
+                if key in out:
+                    out[key][i] = v
             if s["status"] != "ok":
                 reasons[i] = s["reason"] or "failed"
     cols: dict[str, np.ndarray] = {"sample": indices}
@@ -191,9 +209,10 @@ def fly_logged(study, indices, values: np.ndarray, seeds) -> dict[int, FlightLog
     """Time histories (one row per second and at events) of the given samples, for trajectory plots."""
     indices = np.asarray(indices, dtype=np.int64)
     values = np.asarray(values, dtype=float).reshape(len(indices), len(study.parameters))
-    plants, reasons = _prepare(study, values, np.asarray(seeds, dtype=np.int64))
+    seeds = np.asarray(seeds, dtype=np.int64)
+    plants, reasons = _prepare(study, values, seeds)
     logs = {}
-    for plant, members in plants:
-        for res, k, i in _fly(plant, members, None, reasons, log=True):
+    for plant, members, model in plants:
+        for res, _, k, i in _fly(study, plant, members, model, values, seeds, reasons, log=True):
             logs[int(indices[i])] = res.flight_log(k)
     return logs

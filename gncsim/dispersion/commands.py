@@ -22,6 +22,7 @@ from .batch import OUTCOME_KEYS, fly_logged
 from .options import check_dask_address, check_samples, check_seed, check_workers
 from .requirements import check_requirements, parse_requirement
 from .runner import design, probe_dask_scheduler, run_montecarlo
+from .software import metric_columns
 from .store import ResultStore
 from .study import load_study
 from .sweep import check_grid, parse_sweep_param, run_sweep
@@ -44,7 +45,7 @@ def montecarlo_outputs(run, *, plots: bool = True) -> dict:
         The summary (as ``--json`` prints it).
     """
     cols = run.columns()  # read column by column from results.parquet
-    summary = summarize(cols, OUTCOME_KEYS)
+    summary = summarize(cols, OUTCOME_KEYS + tuple(metric_columns(run.study)))
     summary = {"n": summary.pop("n"), "n_failed": summary.pop("n_failed"), "n_planned": run.n, "seed": run.seed,
                "sampling": run.study.sampling, "interrupted": run.interrupted, "directory": str(run.directory),
                "parameters": run.study.names, **summary}

@@ -7,7 +7,7 @@ or any numeric field of the rocket file by its path (``fins[0].span``,
 (``mass.wet.mass`` is ``wet_mass``) is that entry, so that its couplings apply
 and no rebuild is needed.
 
-Two kinds of parameter result:
+Three kinds of parameter result:
 
 * **row** parameters change only the flight's row of the packed parameter
   array (:func:`gncsim.flight.parameters.apply_values`). Samples that differ
@@ -18,8 +18,9 @@ Two kinds of parameter result:
   Calisto). Geometry (nose length, body tube length, diameter) changes the
   aerodynamic tables, so each such sample flies with its own tables.
 
-Sensor and actuator parameters of the paper are not listed because the model
-does not have them yet.
+* **software** parameters are fields of the flight software (sensors, navigation,
+  controller, actuators; :mod:`.software`): each flight of a batch gets its own
+  value in the blocks' per-flight arrays; the plant is not rebuilt.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ from ..errors import GncsimInputError
 from ..flight.model import FlightModel
 from ..flight.parameters import PARAMETERS, ParameterUnavailable, by_path, dispersible
 from ..interval import POSITIVE, Interval
+from .software import SOFTWARE_PARAMETERS, is_software_path, software_parameter
 
 __all__ = ["ResolvedParameter", "resolve_parameter"]
 
@@ -46,7 +48,7 @@ class ResolvedParameter:
     ----------
     name : str
         The canonical name (short name, or the path as written).
-    kind : {'row', 'file'}
+    kind : {'row', 'file', 'software'}
         How a value is applied.
     path : tuple or None
         Rocket-file path (file parameters and aliases).
@@ -56,6 +58,8 @@ class ResolvedParameter:
         Values it can take.
     unit, description : str
         For tables and documentation.
+    scale : bool
+        For a software parameter: the value is a factor on every element of a list field (nominal 1).
     """
 
     name: str
@@ -65,6 +69,7 @@ class ResolvedParameter:
     interval: Interval
     unit: str = ""
     description: str = ""
+    scale: bool = False
 
 
 def resolve_parameter(name: str, loaded: LoadedRocket, model: FlightModel, *, where: dict | None = None
@@ -93,6 +98,10 @@ def resolve_parameter(name: str, loaded: LoadedRocket, model: FlightModel, *, wh
     def fail(msg):
         return GncsimInputError(msg, file=where.get("file"), line=where.get("line"), field=where.get("field", name))
 
+    if name in SOFTWARE_PARAMETERS or is_software_path(parse_path(name)):
+        name, path, scale, nominal, interval, unit, description = software_parameter(name, parse_path(name), loaded,
+                                                                                      fail)
+        return ResolvedParameter(name, "software", path, nominal, interval, unit, description, scale)
     entry = PARAMETERS.get(name)
     path = None
     if entry is not None and entry.kind == "fixed":
@@ -145,7 +154,7 @@ def _file_value(loaded: LoadedRocket, path: tuple | None) -> float | None:
 
 
 def _unknown(name: str, is_path: bool = False) -> str:
-    close = difflib.get_close_matches(name, [p.name for p in dispersible()], n=3)
+    close = difflib.get_close_matches(name, [p.name for p in dispersible()] + list(SOFTWARE_PARAMETERS), n=3)
     hint = f"; did you mean {', '.join(close)}?" if close else ""
     if is_path:
         return f"unknown parameter {name!r}: no such field in the rocket file{hint}"

@@ -43,6 +43,7 @@ import numpy as np
 
 from ..errors import GncsimInputError
 from .batch import OUTCOME_KEYS, evaluate_batch
+from .software import metric_columns
 from .options import check_dask_address, check_samples, check_seed, check_workers, usable_cores
 from .sampling import random_seed, sample_values, turbulence_seeds, unit_design
 from .store import ResultStore
@@ -141,7 +142,7 @@ def failed_columns(study, indices, values, seeds, reason: str) -> dict:
     cols["turbulence_seed"] = np.asarray(seeds, dtype=np.int64)
     cols["status"] = np.array(["failed"] * m, dtype=object)
     cols["reason"] = np.array([reason] * m, dtype=object)
-    for k in OUTCOME_KEYS:
+    for k in OUTCOME_KEYS + tuple(metric_columns(study)):
         cols[k] = np.full(m, np.nan)
     return cols
 

@@ -25,6 +25,7 @@ from ..registry import RegistryError
 from .distributions import Distribution, Gaussian, Uniform
 from .parameters import ResolvedParameter, resolve_parameter
 from .sampling import SAMPLERS
+from .software import check_per_flight
 
 __all__ = ["UncertainParameter", "Study", "load_study", "make_study", "make_distribution"]
 
@@ -142,10 +143,12 @@ def make_study(loaded: LoadedRocket, parameters: dict, *, model: FlightModel | N
     lines = lines if lines is not None else {}
     out: list[UncertainParameter] = []
     seen: dict[str, str] = {}
+    places: dict[str, dict] = {}
     for name, spec in parameters.items():
         key = prefix + (name,)
         where = {"file": source, "line": line_of(lines, key), "field": format_path(key)}
         p = resolve_parameter(name, loaded, model, where=where)
+        places[p.name] = where
         if p.name in seen:
             raise GncsimInputError(f"{name!r} is the same parameter as {seen[p.name]!r}; give it once", **where)
         seen[p.name] = name
@@ -171,7 +174,9 @@ def make_study(loaded: LoadedRocket, parameters: dict, *, model: FlightModel | N
         SAMPLERS.get(sampling)
     except RegistryError as exc:
         raise GncsimInputError(str(exc), file=source, field="dispersions.sampling") from None
-    return Study(source, loaded, model, tuple(out), sampling, samples, seed)
+    study = Study(source, loaded, model, tuple(out), sampling, samples, seed)
+    check_per_flight(study, places)
+    return study
 
 
 def _pyd_message(exc: ValidationError) -> str:

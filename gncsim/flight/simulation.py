@@ -140,6 +140,7 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
                 new = under & ~finished
                 if new.any():
                     finished |= new
+                    software.release(np.flatnonzero(new))
                     if np.all(finished):
                         deltas[:] = 0.0
                         actuator_fm[:] = 0.0

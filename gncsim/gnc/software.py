@@ -107,6 +107,7 @@ class FlightSoftware:
     records: dict = field(default_factory=dict)
 
     def __post_init__(self):
+        self._released: dict[int, dict] = {}
         self.blocks = list(self.blocks)
         self.connections: list[Connection] = []
         self.order: list[Block] = []
@@ -207,6 +208,7 @@ class FlightSoftware:
         for b in self.blocks:
             b.reset(n)
         self.records = {}
+        self._released = {}
         schedules = {b.name: Schedule(b.rate_hz) for b in self.blocks}
         plan = []
         for b in self.order:
@@ -226,6 +228,33 @@ class FlightSoftware:
         """
         return any(getattr(b, "kind", "") not in ("sensor", "controller", "actuator") and descent_rate(b) != 0.0
                    for b in self.blocks)
+
+    def metrics(self, k: int) -> dict[str, float]:
+        """Contract C1: every block's ``metrics(k)`` of flight ``k``, as ``{'<block name>.<key>': value}``.
+
+        For a flight the loop has already let go (:meth:`release`), the values it had then.
+        """
+        frozen = self._released.get(k)
+        if frozen is not None:
+            return dict(frozen)
+        out: dict[str, float] = {}
+        for b in self.blocks:
+            metrics = getattr(b, "metrics", None)
+            if callable(metrics):
+                for key, v in metrics(k).items():
+                    out[f"{b.name}.{key}"] = float(v)
+        return out
+
+    def release(self, indices) -> None:
+        """Flights ``indices`` leave the loop (flown to the end alone): keep their metrics as they are now.
+
+        The blocks go on running for the whole batch, but what they do for these flights from now on is
+        not theirs; so a flight's metrics do not depend on the other flights of its batch.
+        """
+        for k in indices:
+            k = int(k)
+            if k not in self._released:
+                self._released[k] = self.metrics(k)
 
     def enter_descent(self, state: "_LoopState") -> None:
         """Every flight of the batch is under its parachute: every block runs at its descent rate from now on."""
