@@ -138,7 +138,10 @@ def software_parameter(name: str, path: tuple | None, loaded: LoadedRocket, fail
     if any(isinstance(k, str) and k in NOT_DISPERSIBLE for k in path[1:]):
         raise fail(f"{where} shapes the flight-software loop or is checked against the rocket; it cannot be "
                    "dispersed")
-    ft = _software_field_type(path)
+    scaled = entry is not None and entry.scale
+    ft = _software_field_type(path + (0,) if scaled else path)
+    if ft is None and not scaled and field_type(path + (0,)) is not None:
+        raise fail(f"{where} is a list: disperse one element, e.g. {format_path(path + (0,))}")
     if ft is None:
         raise fail(f"{where} is not a field of the rocket file's flight software"
                    + (f" (short name {name})" if entry else ""))
@@ -147,7 +150,7 @@ def software_parameter(name: str, path: tuple | None, loaded: LoadedRocket, fail
         value = value_at(loaded.config, path)
     except (KeyError, AttributeError, IndexError, TypeError):
         value = None
-    if entry is not None and entry.scale:
+    if scaled:
         if not isinstance(value, list) or not value:
             raise fail(f"{name}: the rocket file has no {where}")
         return (entry.name, path, True, 1.0, NONNEGATIVE, entry.unit, entry.description)
