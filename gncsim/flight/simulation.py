@@ -20,6 +20,8 @@ GPS and barometer go on to landing).
 
 from __future__ import annotations
 
+import gc
+
 import numpy as np
 
 from ..dynamics import kernel as K
@@ -100,65 +102,80 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
 
     if software.is_passive:
         run_to(t_stop)
-    else:
-        loop = software.start(n)
-        # Without records and with no navigation under the parachute, nothing the flight software produces in
-        # the descent is kept: each flight, from the first sample instant it is under its parachute, is flown
-        # to the end alone, in one compiled call, exactly as if it were the only flight of the batch.
-        finish_alone = not software.record and not software.runs_under_parachute()
-        acts_on_plant = software.acts_on_plant
-        finished = np.zeros(n, dtype=bool)
-        descent = False
-        t = 0.0
-        block = None  # the truth block at t, computed with the plant's step to t (None: compute it when needed)
-        params = plant.params
-        while True:
-            if block is None:
-                truth = lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm)  # noqa: E731
-            else:
-                truth = lambda: truth_from_block(t, states, phases, block)  # noqa: E731
-            ran = software.step(loop, t, truth)
-            if ran and acts_on_plant:
-                delta, fm = software.plant_inputs(loop, n, plant.n_fins)
-                # nothing acts once a flight is under its parachute or down
-                off = phases >= L.DESCENT
-                delta[off] = 0.0
-                fm[off] = 0.0
-                deltas[:] = delta
-                actuator_fm[:] = fm
-            t_next = min(software.next_time(loop), t_stop)
-            block = np.empty((n, N_TRUTH))
-            running = advance_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm,
-                                         logbuf, log_n, float(log_interval), block)
-            t = t_next
-            if running == 0 or t >= t_stop - 1e-12:
-                break
-            if phases[0] < L.DESCENT and n == 1:
-                continue  # (the common case of a single flight on ascent, without the batch's reductions)
-            under = phases >= L.DESCENT
-            if finish_alone:
-                new = under & ~finished
-                if new.any():
-                    finished |= new
-                    software.release(np.flatnonzero(new))
-                    if np.all(finished):
-                        deltas[:] = 0.0
-                        actuator_fm[:] = 0.0
-                        run_to(t_stop)
-                        break
-                    _finish(plant, np.flatnonzero(new), t_stop, states, phases, aux, events, deltas, logbuf,
-                            log_n, float(log_interval))
-                    block = None
-            elif not descent and under.all():
-                # every flight is under its parachute: the blocks go to their descent rates (IMU and
-                # magnetometer stop, GPS and barometer go on), the plant inputs are zero
-                descent = True
-                deltas[:] = 0.0
-                actuator_fm[:] = 0.0
-                software.enter_descent(loop)
-                block = None
-                if software.next_time(loop) == np.inf:
+        return BatchResult(plant=plant, states=states, phases=phases, events=events, log=logbuf, log_rows=log_n)
+    # The loop allocates small objects (messages, records) at every sample and makes no reference cycles: the
+    # cyclic garbage collector, which would walk every kept record again and again, waits until it is done.
+    collect = gc.isenabled()
+    gc.disable()
+    try:
+        _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, logbuf, log_n,
+             float(log_interval), t_stop, run_to)
+    finally:
+        if collect:
+            gc.enable()
+    return BatchResult(plant=plant, states=states, phases=phases, events=events, log=logbuf, log_rows=log_n)
+
+
+def _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, logbuf, log_n, log_interval, t_stop,
+         run_to):
+    """The flight-software loop of :func:`simulate` (arrays updated in place)."""
+    tables = plant.tables
+    loop = software.start(n)
+    # Without records and with no navigation under the parachute, nothing the flight software produces in
+    # the descent is kept: each flight, from the first sample instant it is under its parachute, is flown
+    # to the end alone, in one compiled call, exactly as if it were the only flight of the batch.
+    finish_alone = not software.record and not software.runs_under_parachute()
+    acts_on_plant = software.acts_on_plant
+    finished = np.zeros(n, dtype=bool)
+    descent = False
+    t = 0.0
+    block = None  # the truth block at t, computed with the plant's step to t (None: compute it when needed)
+    params = plant.params
+    while True:
+        if block is None:
+            truth = lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm)  # noqa: E731
+        else:
+            truth = lambda: truth_from_block(t, states, phases, block)  # noqa: E731
+        ran = software.step(loop, t, truth)
+        if ran and acts_on_plant:
+            delta, fm = software.plant_inputs(loop, n, plant.n_fins)
+            # nothing acts once a flight is under its parachute or down
+            off = phases >= L.DESCENT
+            delta[off] = 0.0
+            fm[off] = 0.0
+            deltas[:] = delta
+            actuator_fm[:] = fm
+        t_next = min(software.next_time(loop), t_stop)
+        block = np.empty((n, N_TRUTH))
+        running = advance_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm,
+                                     logbuf, log_n, log_interval, block)
+        t = t_next
+        if running == 0 or t >= t_stop - 1e-12:
+            break
+        if phases[0] < L.DESCENT and n == 1:
+            continue  # (the common case of a single flight on ascent, without the batch's reductions)
+        under = phases >= L.DESCENT
+        if finish_alone:
+            new = under & ~finished
+            if new.any():
+                finished |= new
+                software.release(np.flatnonzero(new))
+                if np.all(finished):
+                    deltas[:] = 0.0
+                    actuator_fm[:] = 0.0
                     run_to(t_stop)
                     break
-    return BatchResult(plant=plant, states=states, phases=phases, events=events,
-                       log=logbuf, log_rows=log_n)
+                _finish(plant, np.flatnonzero(new), t_stop, states, phases, aux, events, deltas, logbuf,
+                        log_n, log_interval)
+                block = None
+        elif not descent and under.all():
+            # every flight is under its parachute: the blocks go to their descent rates (IMU and
+            # magnetometer stop, GPS and barometer go on), the plant inputs are zero
+            descent = True
+            deltas[:] = 0.0
+            actuator_fm[:] = 0.0
+            software.enter_descent(loop)
+            block = None
+            if software.next_time(loop) == np.inf:
+                run_to(t_stop)
+                break
