@@ -29,7 +29,7 @@ from ..dynamics import layout as L
 from ..gnc.software import FlightSoftware
 from .log import BatchResult
 from .plant import Plant
-from .truth import N_TRUTH, advance_and_sample, truth_from_block, truth_sample
+from .truth import N_TRUTH, advance_and_sample, entry_point, truth_from_block, truth_sample
 
 __all__ = ["simulate"]
 
@@ -130,6 +130,7 @@ def _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, l
     descent = False
     t = 0.0
     block = None  # the truth block at t, computed with the plant's step to t (None: compute it when needed)
+    step_and_sample = None
     params = plant.params
     while True:
         if block is None:
@@ -145,10 +146,13 @@ def _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, l
             fm[off] = 0.0
             deltas[:] = delta
             actuator_fm[:] = fm
-        t_next = min(software.next_time(loop), t_stop)
+        t_next = float(min(software.next_time(loop), t_stop))
         block = np.empty((n, N_TRUTH))
-        running = advance_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm,
-                                     logbuf, log_n, log_interval, block)
+        if step_and_sample is None:  # resolved once: the arguments keep their types for the whole flight
+            step_and_sample = entry_point(advance_and_sample, t_next, states, phases, aux, events, params, tables,
+                                          deltas, actuator_fm, logbuf, log_n, log_interval, block)
+        running = step_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm,
+                                  logbuf, log_n, log_interval, block)
         t = t_next
         if running == 0 or t >= t_stop - 1e-12:
             break

@@ -30,7 +30,8 @@ from ..dynamics.mass import cg_rate, mass_properties
 from ..dynamics.motion import D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_THRUST, N_DIAG, derivatives
 from ..dynamics.tables import flight_tables
 
-__all__ = ["PlantTruth", "truth_sample", "specific_force_body", "advance_and_sample", "truth_from_block", "N_TRUTH"]
+__all__ = ["PlantTruth", "truth_sample", "specific_force_body", "advance_and_sample", "truth_from_block", "N_TRUTH",
+           "entry_point"]
 
 # columns of the compiled output
 _POS, _VEL_I, _VEL_B, _QUAT, _OMEGA, _OMEGA_DOT, _ACC_I, _SF_B = 0, 3, 6, 9, 13, 16, 19, 22
@@ -186,6 +187,22 @@ def advance_and_sample(t_target, states, phases, aux, events, params, tables, de
                       log_interval)
     _truth_batch(t_target, states, phases, aux, params, tables, deltas, actuator_fm, out)
     return running
+
+
+def entry_point(dispatcher, *args):
+    """The compiled function of ``dispatcher`` for arguments of the types of ``args``, without type dispatch.
+
+    A compiled function called from Python first works out the types of its arguments; for the nested
+    tables of the plant that costs more than the plant's step itself. A loop that calls it again and again
+    with arguments of the same types (the same arrays, new arrays of the same dtype, shape kind and
+    layout) resolves it once here. When numba cannot tell, the dispatcher itself is returned.
+    """
+    try:
+        from numba import typeof
+
+        return dispatcher.compile(tuple(typeof(a) for a in args))
+    except Exception:  # any numba version that does not expose it: the ordinary call
+        return dispatcher
 
 
 def truth_from_block(t: float, states: np.ndarray, phases: np.ndarray, out: np.ndarray) -> PlantTruth:

@@ -124,9 +124,13 @@ class WorldMagneticField:
     def field_enu(self, position_enu: np.ndarray) -> np.ndarray:
         """The field at every position (N, 3) (ENU from the launch point, z above sea level), nT, (N, 3)."""
         g, elevation, cache = self.grid_m, self.elevation, self._cache
+        if position_enu.shape[0] > 2:  # the cells of a batch at once (np.rint rounds half to even, as round)
+            cells = np.rint((position_enu - [0.0, 0.0, elevation]) / g).astype(np.int64).tolist()
+        else:
+            cells = [(round(e / g), round(n / g), round((z - elevation) / g)) for e, n, z in position_enu.tolist()]
         rows = []
-        for e, n, z in position_enu.tolist():
-            key = (round(e / g), round(n / g), round((z - elevation) / g))
+        for key in cells:
+            key = tuple(key)
             b = cache.get(key)
             if b is None:
                 b = tuple(self.at_enu(key[0] * g, key[1] * g, key[2] * g).tolist())
