@@ -10,8 +10,9 @@ navigation 100 Hz) is flown in process:
 * the cost of each component per call, from an instrumented flight (each block's ``step`` and the
   truth functions of :mod:`gncsim.flight.simulation` timed one by one), and the whole flight software's
   cost per 100 Hz sample: (flight without records − passive flight) / IMU samples;
-* a Monte Carlo run of ``--n`` samples (wet mass, GPS accuracy and accelerometer noise dispersed) on
-  ``--workers`` processes, and its scaling to 1000 samples.
+* Monte Carlo runs of ``--n`` and ``--n``/4 samples (wet mass, GPS accuracy and accelerometer noise
+  dispersed) on ``--workers`` processes: the time per sample is the slope between the two, the rest
+  is the start-up, and the 1000-sample figure is start-up + 1000 × slope.
 
 With ``--baseline DIR`` (a checkout of another commit, e.g. ``git worktree add /tmp/base <commit>``)
 the same measurements run there too, in a subprocess, and both are printed side by side: on a loaded
@@ -133,22 +134,27 @@ def measure(repeat: int, n: int, workers: int) -> dict:
     from gncsim.dispersion.runner import run_montecarlo
     from gncsim.dispersion.study import make_study
 
-    params = {"wet_mass": {"gaussian": 0.3}}
-    try:
-        params_sw = dict(params, gps_horizontal_accuracy={"uniform": [1.0, 4.0]},
-                         accelerometer_noise_scale={"uniform": [0.5, 2.0]})
-        study = make_study(loaded, params_sw, model=model)
-        out["mc_flies_software"] = True
-    except Exception:  # a checkout without flight-software dispersions
-        study = make_study(loaded, params, model=model)
-        from gncsim.dispersion import batch
+    import importlib.util
 
-        out["mc_flies_software"] = "software" in Path(batch.__file__).read_text()
-    t = time.perf_counter()
-    run = run_montecarlo(study, n, seed=7, out=Path(folder) / "mc", workers=workers, progress=False)
-    out["mc_s"] = time.perf_counter() - t
+    params = {"wet_mass": {"gaussian": 0.3}}
+    out["mc_flies_software"] = importlib.util.find_spec("gncsim.dispersion.software") is not None
+    if out["mc_flies_software"]:
+        params.update(gps_horizontal_accuracy={"uniform": [1.0, 4.0]},
+                      accelerometer_noise_scale={"uniform": [0.5, 2.0]})
+    study = make_study(loaded, params, model=model)  # a checkout without them: the wet mass only
+    small = max(workers, n // 4)
+    times = {}
+    for size in (small, n):
+        t = time.perf_counter()
+        run = run_montecarlo(study, size, seed=7, out=Path(folder) / f"mc{size}", workers=workers, progress=False)
+        times[size] = time.perf_counter() - t
+    out["mc_s"] = times[n]
     out["mc_ok"] = int((run.columns()["status"] == "ok").sum())
-    out["mc_n"], out["mc_workers"] = n, workers
+    out["mc_n"], out["mc_workers"], out["mc_small_n"], out["mc_small_s"] = n, workers, small, times[small]
+    # the slope between the two sizes, and the start-up (processes, compiled-code cache, the study) it leaves
+    out["mc_per_sample_s"] = (times[n] - times[small]) / (n - small) if n > small else times[n] / n
+    out["mc_startup_s"] = max(0.0, times[small] - small * out["mc_per_sample_s"])
+    out["mc_1000_s"] = out["mc_startup_s"] + 1000 * out["mc_per_sample_s"]
     return out
 
 
@@ -166,9 +172,13 @@ def _report(now: dict, base: dict | None) -> str:
             b = base[key]
             text += (f" {b:9.3f}{unit[0]}" if unit == "s" else f" {b:8.1f}us") + f" {b / now[key]:6.1f}x"
         lines.append(text)
-    per_flight = now["mc_s"] / now["mc_n"]
-    lines.append(f"Monte Carlo scaled to 1000 samples: {per_flight * 1000:.0f} s "
-                 f"({per_flight * 1e3:.0f} ms per sample incl. start-up; {now['mc_ok']}/{now['mc_n']} ok)")
+    for tag, r in (("now", now), ("baseline", base)):
+        if r is None:
+            continue
+        lines.append(f"Monte Carlo scaled to 1000 samples ({tag}): {r['mc_1000_s']:.0f} s = start-up "
+                     f"{r['mc_startup_s']:.1f} s + 1000 x {r['mc_per_sample_s'] * 1e3:.1f} ms (slope between "
+                     f"{r['mc_small_n']} and {r['mc_n']} samples on {r['mc_workers']} workers; "
+                     f"{r['mc_ok']}/{r['mc_n']} ok)")
     if base:
         lines.append(f"baseline Monte Carlo flies the flight software: {base['mc_flies_software']}")
     lines.append("per call (median, instrumented flight without records):")
