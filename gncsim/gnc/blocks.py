@@ -109,9 +109,10 @@ class Block:
     kind: ClassVar[str] = "block"
     inputs: ClassVar[dict[str, type]] = {}
     outputs: ClassVar[dict[str, type]] = {}
-    #: Rate under the parachute, Hz, once every flight of the batch is in the 3-DOF descent (eq. (16)): None
-    #: keeps :attr:`rate_hz` (controllers and actuators stop: nothing acts under a parachute), 0 stops the
-    #: block. The loop thins the block's own sample grid (:meth:`Schedule.thin`).
+    #: Rate under the parachute, Hz, once every flight of the batch is in the 3-DOF descent (eq. (16)): 0 stops
+    #: the block, ``math.inf`` keeps :attr:`rate_hz`; None: 10 Hz for sensors and navigation, 0 for
+    #: controllers and actuators (:func:`gncsim.gnc.software.descent_rate`). The loop thins the block's own
+    #: sample grid (:meth:`Schedule.thin`).
     descent_rate_hz: ClassVar[float | None] = None
 
     def __init__(self, name: str, rate_hz: float, sources: dict[str, str] | None = None):

@@ -12,10 +12,12 @@ gets one, or the loop is not built. The blocks then run in dependency order
 :meth:`FlightSoftware.wiring` prints the graph with its rates.
 
 Under the parachute the 3-DOF descent (eq. (16)) has no attitude. Once every
-flight of the batch is in it, each block runs at its ``descent_rate_hz``
-(:func:`descent_rate`): the IMU and the magnetometer, which measure the
-attitude, stop; the GPS and the barometer go on, so navigation still has a
-position at landing; controllers and actuators stop.
+flight of the batch is in it, each block runs at its descent rate
+(:func:`descent_rate`): sensors and navigation at 10 Hz on their own grids
+(GPS and barometer give navigation a position to landing; the IMU's
+accelerometer still reads the canopy's drag, its gyro only its errors), the
+magnetometer, which needs the attitude, stops, and so do controllers and
+actuators.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from ..flight.truth import PlantTruth
 from .blocks import Block, Schedule
 from .messages import PLANT_INPUTS, BodyForceMoment, FinDeflections, Message
 
-__all__ = ["FlightSoftware", "WiringError", "Connection", "descent_rate"]
+__all__ = ["FlightSoftware", "WiringError", "Connection", "descent_rate", "DESCENT_RATE_HZ"]
 
 _KIND_ORDER = {"sensor": 0, "navigation": 1, "controller": 2, "actuator": 3}
 PLANT = "plant"
@@ -328,16 +330,24 @@ class _LoopState:
     timeline: list = field(default_factory=list)  # the schedules, for the next instant
 
 
-def descent_rate(block) -> float | None:
+#: Rate under the parachute of a sensor or navigation block that does not set its own, Hz (on its own grid).
+DESCENT_RATE_HZ = 10.0
+
+
+def descent_rate(block) -> float:
     """A block's rate under the parachute, Hz (:attr:`gncsim.gnc.blocks.Block.descent_rate_hz`).
 
-    None is the block's own rate, 0 a block that stops; a controller or an actuator that does not set
-    it stops (nothing acts under a parachute).
+    A block that sets it gets it (0: it stops; its own rate or more, e.g. ``math.inf``: its own rate).
+    Otherwise (None) a sensor or a navigation block runs at :data:`DESCENT_RATE_HZ` (every m-th sample of
+    its own grid, so sensors and filter still sample together), and a controller or an actuator stops
+    (nothing acts under a parachute).
     """
     rate = getattr(block, "descent_rate_hz", None)
-    if rate is None and getattr(block, "kind", "") in ("controller", "actuator"):
+    if rate is not None:
+        return float(rate)
+    if getattr(block, "kind", "") in ("controller", "actuator"):
         return 0.0
-    return None if rate is None else float(rate)
+    return DESCENT_RATE_HZ
 
 
 def _kind(block) -> str:

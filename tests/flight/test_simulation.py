@@ -102,9 +102,10 @@ def test_descent_rates_by_kind():
     from gncsim.gnc.blocks import IdealFinActuator, TruthNavigation
     from gncsim.gnc.sensors import Barometer, Gps, Imu
 
-    assert descent_rate(Imu(station=1.0)) == 0.0
-    assert descent_rate(Gps()) is None and descent_rate(Barometer()) is None
+    for sensor in (Imu(station=1.0), Gps(), Barometer()):
+        assert descent_rate(sensor) == 10.0
     assert descent_rate(TruthNavigation()) == 0.0
+    assert descent_rate(DescentNavigation("nav", 100.0)) == 5.0
     assert descent_rate(IdealFinActuator(n_fins=4)) == 0.0  # nothing acts under a parachute
     assert not FlightSoftware([TruthNavigation(), Gps()]).runs_under_parachute()
 

@@ -2,8 +2,8 @@
 
 The pressure is the plant's (:attr:`PlantTruth.pressure`: ISA, ERA5 or a sounding, whatever the
 rocket file flies). The sensor's response is a first-order lag of time constant τ
-(p_f ← p_f + (1 − e^(−Δt/τ))(p − p_f)), then a constant bias and white noise are added and
-the output is rounded to the resolution.
+(p_f ← p_f + (1 − e^(−Δt/τ))(p − p_f), Δt the interval since the last output), then a constant bias and
+white noise are added and the output is rounded to the resolution.
 
 Altitude is computed the way flight computers compute it: the pressure altitude of the
 standard atmosphere's troposphere, h_p(p) = (T₀/L)(1 − (p/p₀)^(R L/g₀)) with T₀ = 288.15 K,
@@ -96,13 +96,19 @@ class Barometer(SensorBlock):
         self._ref_sum = np.zeros(n)
         self._ref_count = 0
         self.reference_pressure = np.full(n, np.nan)
-        lag = per_flight(self.lag_s, (), n, "lag_s")
-        gain = np.ones(n)
-        has_lag = lag > 0.0
-        gain[has_lag] = 1.0 - np.exp(-self.period / lag[has_lag])
-        self._arrays = (gain, per_flight(self.bias_pa, (), n, "bias_pa"), per_flight(self.noise_pa, (), n, "noise_pa"),
+        self._lag = per_flight(self.lag_s, (), n, "lag_s")
+        self._gain = self._lag_gain(self.period)
+        self._arrays = (per_flight(self.bias_pa, (), n, "bias_pa"), per_flight(self.noise_pa, (), n, "noise_pa"),
                         per_flight(self.resolution_pa, (), n, "resolution_pa"))
         self._eta = self.noise.stream(1)
+        self._last_t = None
+
+    def _lag_gain(self, dt: float) -> np.ndarray:
+        """1 − e^(−Δt/τ) of every flight (1 without lag)."""
+        gain = np.ones(self._lag.shape[0])
+        has_lag = self._lag > 0.0
+        gain[has_lag] = 1.0 - np.exp(-dt / self._lag[has_lag])
+        return gain
 
     def step(self, t, inputs):
         """One pressure sample and its altitude for every flight (:func:`~.kernels.barometer_sample`)."""
@@ -111,7 +117,11 @@ class Barometer(SensorBlock):
         if use:
             self._ref_count += 1
         measured, altitude = np.empty(self.n), np.empty(self.n)
-        gain, bias, noise, resolution = self._arrays
+        bias, noise, resolution = self._arrays
+        # the lag over the interval since the last sample: its period, or more when the loop thins the sensor
+        dt = self.period if self._last_t is None else t - self._last_t
+        self._last_t = t
+        gain = self._gain if abs(dt - self.period) < 1e-9 else self._lag_gain(dt)
         K.barometer_sample(p, self._filtered, self._first, gain, bias, noise, resolution, self._eta.next(), use,
                            self._ref_sum, float(self._ref_count), self.reference_pressure, _EXPONENT, measured,
                            altitude)

@@ -198,7 +198,9 @@ class Imu(SensorBlock):
 
     Notes
     -----
-    Under the parachute the IMU stops (``descent_rate_hz = 0``): the 3-DOF descent has no attitude.
+    Under the parachute the loop reads the IMU at 10 Hz (every tenth sample of a 100 Hz IMU; the noise
+    stays that of its own period): the 3-DOF descent has no attitude (body axes = ENU, ω = 0), so the
+    gyro reads only its errors and the accelerometer the canopy's drag.
     seed : int or sequence of int
         The flights' seeds (:class:`~gncsim.gnc.sensors.base.SensorBlock`).
     """
@@ -206,8 +208,6 @@ class Imu(SensorBlock):
     inputs = {"truth": PlantTruth}
     outputs = {"imu": ImuSample}
     measurement_size = 6
-    #: Silent under the parachute: the 3-DOF descent (eq. (16)) has no attitude to measure.
-    descent_rate_hz = 0.0
 
     def __init__(self, name: str = "imu", rate_hz: float = 100.0, *, station: float, offset=(0.0, 0.0),
                  gyro=None, accelerometer=None, seed=0, sources=None):

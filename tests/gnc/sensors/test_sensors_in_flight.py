@@ -25,6 +25,7 @@ class TruthRecorder(Block):
     kind = "sensor"
     inputs = {"truth": PlantTruth}
     outputs: dict = {}
+    descent_rate_hz = math.inf  # its own rate under the parachute too
 
     def reset(self, n):
         self.truths = {}
@@ -59,22 +60,26 @@ def test_the_sensors_do_not_change_the_flight(flown, calisto_result):
 
 
 def test_every_sensor_samples_at_its_rate(flown):
-    """GPS and barometer sample to landing; the IMU and the magnetometer, which measure the attitude the 3-DOF
-    descent does not have, sample up to the parachute (the last instant before the descent)."""
+    """Each sensor samples at its rate up to the parachute (the last instant before the descent); under it, the
+    3-DOF descent has no attitude: the magnetometer stops, the others sample every m-th instant of their own
+    grid, at 10 Hz, to landing (GPS and barometer give navigation a position at landing)."""
     from gncsim.dynamics import layout as L
 
     _, _, sw, probe, result = flown
     t_end = result.summary()["landing_time_s"]
     t_descent = min(t for t, truth in probe.truths.items() if truth.phase[0] >= L.DESCENT)
     assert t_descent < t_end - 100.0
-    for name, rate, last in (("imu", 100, t_descent), ("barometer", 50, t_end), ("gps", 10, t_end),
-                             ("magnetometer", 50, t_descent)):
+    for name, rate in (("imu", 100), ("barometer", 50), ("gps", 10), ("magnetometer", 50)):
         t = np.array([s for s, _ in sw.records[name]])
-        np.testing.assert_allclose(np.diff(t), 1.0 / rate, atol=1e-9)
-        if last == t_end:
-            assert t[-1] == pytest.approx(t_end, abs=1.0 / rate + 1e-9)
-        else:
-            assert last - 1.0 / rate - 1e-9 <= t[-1] < last
+        ascent, descent = t[t < t_descent], t[t >= t_descent]
+        np.testing.assert_allclose(np.diff(ascent), 1.0 / rate, atol=1e-9)
+        assert t_descent - 1.0 / rate - 1e-9 <= ascent[-1] < t_descent
+        if name == "magnetometer":
+            assert descent.size == 0
+            continue
+        np.testing.assert_allclose(np.diff(descent), 0.1, atol=1e-9)
+        np.testing.assert_allclose(descent * 10.0, np.round(descent * 10.0), atol=1e-7)  # on the 10 Hz grid
+        assert descent[-1] == pytest.approx(t_end, abs=0.1 + 1e-9)
 
 
 def test_accelerometer_on_the_rail_at_ignition_reads_gravity_with_its_errors(flown):
