@@ -43,12 +43,12 @@ import numpy as np
 
 from ..errors import GncsimInputError
 from .batch import OUTCOME_KEYS, evaluate_batch
-from .software import metric_columns
+from .software import FIXED_BATCH_SIZE, flies_under_parachute, metric_columns
 from .options import check_dask_address, check_samples, check_seed, check_workers, usable_cores
 from .sampling import random_seed, sample_values, turbulence_seeds, unit_design
 from .store import ResultStore
 
-__all__ = ["MonteCarloRun", "design", "run_montecarlo", "run_batches", "default_workers", "failed_columns",
+__all__ = ["MonteCarloRun", "design", "run_montecarlo", "run_batches", "default_workers", "default_batch_size", "failed_columns",
            "connect_dask", "probe_dask_scheduler"]
 
 #: Times a batch is retried after the worker running it died.
@@ -323,6 +323,15 @@ def connect_dask(address: str, timeout_s: float = CONNECT_TIMEOUT_S):
                                         f"({type(box['error']).__name__})")
 
 
+def default_batch_size(study, n: int, workers: int) -> int:
+    """Samples per batch: up to 25, at least four batches per worker; 25 whatever the workers when the flight
+    software runs under the parachute (its flights' descents depend on their batch,
+    :func:`~.software.flies_under_parachute`)."""
+    if flies_under_parachute(study):
+        return FIXED_BATCH_SIZE
+    return max(1, min(25, math.ceil(n / (4 * workers))))
+
+
 def run_batches(study, indices, values, seeds, *, workers: int | None = None, dask: str | None = None,
                 batch_size: int | None = None, task=evaluate_batch):
     """Yield ``(batch_indices, columns)`` as batches finish, in completion order.
@@ -342,7 +351,8 @@ def run_batches(study, indices, values, seeds, *, workers: int | None = None, da
     dask : str, optional
         A scheduler address, or 'local' for a ``LocalCluster``.
     batch_size : int, optional
-        Samples per batch (default: up to 25, at least four batches per worker).
+        Samples per batch (default: up to 25, at least four batches per worker; 25 whatever the workers when
+        the flight software runs under the parachute, :func:`~.software.flies_under_parachute`).
     task : callable
         ``task(study, indices, values, seeds) -> columns`` (default :func:`evaluate_batch`).
     """
@@ -352,7 +362,7 @@ def run_batches(study, indices, values, seeds, *, workers: int | None = None, da
         return
     workers = check_workers(workers) if workers is not None else default_workers()
     if batch_size is None:
-        batch_size = max(1, min(25, math.ceil(n / (4 * workers))))
+        batch_size = default_batch_size(study, n, workers)
     batches = {}
     for b, start in enumerate(range(0, n, batch_size)):
         sl = slice(start, start + batch_size)

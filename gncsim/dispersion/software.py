@@ -39,9 +39,13 @@ from ..interval import NONNEGATIVE, Interval
 
 __all__ = ["SOFTWARE_SECTIONS", "NOT_DISPERSIBLE", "SoftwareParameter", "SOFTWARE_PARAMETERS", "is_software_path",
            "has_flight_software", "check_software_values", "batch_flight_software", "block_metrics", "metric_columns",
+           "flies_under_parachute", "FIXED_BATCH_SIZE",
            "check_per_flight",
            "software_parameter", "check_sample", "PerFlightSection", "per_flight_config", "sensor_seeds",
            "software_parameter_table_markdown"]
+
+#: Samples per batch of a run whose flight software runs under the parachute (independent of the workers).
+FIXED_BATCH_SIZE = 25
 
 #: Top-level rocket-file sections that hold flight-software blocks.
 SOFTWARE_SECTIONS = ("sensors", "navigation", "controller", "actuators")
@@ -426,17 +430,34 @@ def metric_columns(study) -> list[str]:
 
     Every batch has the same columns (NaN for a failed sample), so that the parts of a run concatenate.
     """
+    return _nominal_software(study)[0]
+
+
+def flies_under_parachute(study) -> bool:
+    """Whether the study's flight software keeps a navigation block running under the parachute.
+
+    Its flights then stay in the loop to landing, and the instants a flight sees in its descent depend on
+    the other flights of its batch: :func:`gncsim.dispersion.runner.run_batches` makes the batches of such a
+    run by sample index alone (whatever the number of workers), so that a seed still reproduces every
+    sample bit for bit.
+    """
+    return _nominal_software(study)[1]
+
+
+def _nominal_software(study) -> tuple[list[str], bool]:
     cache = study._cache
-    if "metric_columns" not in cache:
+    if "nominal_software" not in cache:
         cols: list[str] = []
+        under = False
         if has_flight_software(study.loaded):
             from ..build import build_flight_software
 
             software = build_flight_software(study.loaded, study.model, seeds=[0])
             software.start(1)
             cols = sorted(block_metrics(software, 0))
-        cache["metric_columns"] = cols
-    return cache["metric_columns"]
+            under = software.runs_under_parachute()
+        cache["nominal_software"] = (cols, under)
+    return cache["nominal_software"]
 
 
 def check_per_flight(study, where: dict | None = None) -> None:

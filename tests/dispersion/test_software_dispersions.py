@@ -152,3 +152,23 @@ def test_the_documented_table_is_the_generated_one():
     for name in SOFTWARE_PARAMETERS:
         assert f"`{name}`" in text
     assert not math.isnan(len(SOFTWARE_PARAMETERS))
+
+
+def test_a_navigation_under_the_parachute_makes_batches_by_sample_index(tmp_path, sensors_rocket):
+    """Flights that stay in the loop to landing see their batch's instants: the batches are the same whatever
+    the workers, and so are the results."""
+    from gncsim.dispersion.runner import default_batch_size
+
+    loaded, model = sensors_rocket
+    text = SENSORS.read_text().replace("navigation: {type: truth, rate_hz: 100}",
+                                       "navigation: {type: 'tests.dispersion.descent_navigation:DescentNavigation', "
+                                       "rate_hz: 100}")
+    text = text.replace("data/", str(ROOT / "rockets" / "data") + "/")
+    path = tmp_path / "descent_nav.yaml"
+    path.write_text(text)
+    nav = make_study(load_rocket_file(path), {"wet_mass": {"gaussian": 0.3}})
+    plain = make_study(loaded, {"wet_mass": {"gaussian": 0.3}}, model=model)
+    assert {default_batch_size(nav, 400, w) for w in (1, 2, 8)} == {25}
+    assert default_batch_size(plain, 400, 1) == 25 and default_batch_size(plain, 400, 8) == 13
+    run = run_montecarlo(nav, 2, seed=4, out=tmp_path / "nav", workers=1, progress=False)
+    assert list(run.columns()["status"]) == ["ok", "ok"]
