@@ -205,20 +205,46 @@ def entry_point(dispatcher, *args):
         return dispatcher
 
 
+#: Field of :class:`PlantTruth` → its columns in the truth block.
+_FIELD_COLUMNS = {
+    "position_enu": slice(_POS, _POS + 3), "velocity_enu": slice(_VEL_I, _VEL_I + 3),
+    "velocity_body": slice(_VEL_B, _VEL_B + 3), "quaternion": slice(_QUAT, _QUAT + 4),
+    "omega_body": slice(_OMEGA, _OMEGA + 3), "omega_dot_body": slice(_OMEGA_DOT, _OMEGA_DOT + 3),
+    "accel_inertial": slice(_ACC_I, _ACC_I + 3), "specific_force_body": slice(_SF_B, _SF_B + 3),
+    "mass": _MASS, "xcg": _XCG, "xcg_rate": _XCG_RATE, "altitude_agl": _AGL, "pressure": _P, "temperature": _T,
+    "density": _RHO, "speed_of_sound": _A, "wind_enu": slice(_WIND, _WIND + 3), "airspeed": _AIRSPEED,
+    "mach": _MACH, "dynamic_pressure": _QBAR, "alpha": _ALPHA,
+}
+
+
+class _SampledTruth(PlantTruth):
+    """A :class:`PlantTruth` whose fields are views of one truth block, each made when it is first read.
+
+    A sample instant makes one of these; the blocks due there read a few of its fields. It is a
+    PlantTruth in every other respect (fields, ``dataclasses.fields``/``replace``, repr, pickling).
+    """
+
+    def __getattr__(self, name):
+        col = _FIELD_COLUMNS.get(name)
+        block = self.__dict__.get("_block")
+        if col is None or block is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        value = block[:, col]
+        self.__dict__[name] = value
+        return value
+
+
 def truth_from_block(t: float, states: np.ndarray, phases: np.ndarray, out: np.ndarray) -> PlantTruth:
     """The :class:`PlantTruth` of a truth block ``out`` (N, N_TRUTH) at ``t``: its fields are read-only views of it."""
     out.flags.writeable = False  # the fields are views of one block: no block may edit what the others read
-    return PlantTruth(
-        t=float(t), state=states.copy(), phase=phases.copy(),
-        position_enu=out[:, _POS:_POS + 3], velocity_enu=out[:, _VEL_I:_VEL_I + 3],
-        velocity_body=out[:, _VEL_B:_VEL_B + 3], quaternion=out[:, _QUAT:_QUAT + 4],
-        omega_body=out[:, _OMEGA:_OMEGA + 3], omega_dot_body=out[:, _OMEGA_DOT:_OMEGA_DOT + 3],
-        accel_inertial=out[:, _ACC_I:_ACC_I + 3], specific_force_body=out[:, _SF_B:_SF_B + 3],
-        mass=out[:, _MASS], xcg=out[:, _XCG], xcg_rate=out[:, _XCG_RATE], altitude_agl=out[:, _AGL],
-        pressure=out[:, _P], temperature=out[:, _T], density=out[:, _RHO], speed_of_sound=out[:, _A],
-        wind_enu=out[:, _WIND:_WIND + 3], airspeed=out[:, _AIRSPEED], mach=out[:, _MACH],
-        dynamic_pressure=out[:, _QBAR], alpha=out[:, _ALPHA], thrust=out[:, _THRUST],
-    )
+    truth = object.__new__(_SampledTruth)
+    d = truth.__dict__
+    d["t"] = float(t)
+    d["state"] = states.copy()
+    d["phase"] = phases.copy()
+    d["thrust"] = out[:, _THRUST]  # (a field with a default: the class attribute would hide the view)
+    d["_block"] = out
+    return truth
 
 
 def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: np.ndarray,
