@@ -7,13 +7,21 @@ sample instant of any component, then runs the components that are due,
 vectorised over the batch: sensors, navigation, controller, actuators
 (paper Fig. 1, section VI.A). The plant's inputs (fin deflections and the
 actuator force and moment) are held between samples; the mass an actuator expels (RCS gas)
-is taken off the plant's mass state as it is used. When the flight software
-keeps no records, it stops once every flight of the batch is under its
-parachute (or down): the 3-DOF descent takes no input, and the rest of the
-flight is one compiled call.
+is taken off the plant's mass state as it is used.
+
+Under the parachute (the 3-DOF descent takes no input and has no attitude):
+when the flight software keeps no records and no navigation block runs in
+the descent, each flight, from the first sample instant it is under its
+parachute, is flown to the end alone in one compiled call, so a flight's
+result does not depend on the other flights of its batch. Otherwise, once
+every flight is under its parachute, each block runs at its descent rate
+(:func:`gncsim.gnc.software.descent_rate`: the IMU and the magnetometer stop,
+GPS and barometer go on to landing).
 """
 
 from __future__ import annotations
+
+import gc
 
 import numpy as np
 
@@ -22,7 +30,7 @@ from ..dynamics import layout as L
 from ..gnc.software import FlightSoftware
 from .log import BatchResult
 from .plant import Plant
-from .truth import truth_sample
+from .truth import N_TRUTH, advance_and_sample, entry_point, truth_from_block, truth_sample
 
 __all__ = ["simulate"]
 
@@ -38,6 +46,18 @@ def _rows_needed(plant: Plant, log_interval: float) -> int:
     ascent = min(t_max, 120.0) / step
     descent = t_max / max(log_interval, dtd)
     return int(ascent + descent) + 64
+
+
+def _finish(plant: Plant, idx: np.ndarray, t_stop: float, states, phases, aux, events, deltas, logbuf, log_n,
+            log_interval: float) -> None:
+    """Fly flights ``idx`` of the batch alone to ``t_stop`` with zero plant inputs (their arrays updated in place)."""
+    sub = plant.select(idx)
+    st, ph, ax, ev = states[idx], phases[idx], aux[idx], events[idx]
+    lg, ln = logbuf[idx], log_n[idx]
+    K.advance(t_stop, st, ph, ax, ev, sub.params, sub.tables, np.zeros((idx.size, deltas.shape[1])),
+              np.zeros((idx.size, 6)), lg, ln, log_interval)
+    states[idx], phases[idx], aux[idx], events[idx] = st, ph, ax, ev
+    logbuf[idx], log_n[idx] = lg, ln
 
 
 def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool = True,
@@ -83,38 +103,92 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
 
     if software.is_passive:
         run_to(t_stop)
-    else:
-        loop = software.start(n)
-        expelled = np.zeros(n)
-        # per-panel loads (hinge moments, the deflections' force and moment): look-ups made only when messages are kept
-        fin_loads = software.record and any(getattr(b, "needs_fin_loads", False) for b in software.blocks)
-        t = 0.0
-        while True:
-            ran = software.step(loop, t, lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm,
-                                                              fin_loads))
-            if ran and software.acts_on_plant:
-                delta, fm = software.plant_inputs(loop, n, plant.n_fins)
-                # nothing acts once a flight is under its parachute or down
-                off = phases >= L.DESCENT
-                delta[off] = 0.0
-                fm[off] = 0.0
-                deltas[:] = delta
-                actuator_fm[:] = fm
-                # gas the actuators threw overboard leaves the mass state: CG and inertia follow, eqs. (17)–(18)
-                used = software.expelled_mass(loop, n)
-                states[:, 13] -= used - expelled
-                expelled = used
-            t_next = min(software.next_time(loop), t_stop)
-            running = run_to(t_next)
-            t = t_next
-            if running == 0 or t >= t_stop - 1e-12:
-                break
-            if not software.record and np.all(phases >= L.DESCENT):
-                # every flight is under its parachute or down: the 3-DOF descent takes no input, and nothing
-                # keeps the blocks' samples, so the flight software stops and the rest is one compiled call
-                deltas[:] = 0.0
-                actuator_fm[:] = 0.0
+        return BatchResult(plant=plant, states=states, phases=phases, events=events, log=logbuf, log_rows=log_n)
+    # The loop allocates small objects (messages, records) at every sample and makes no reference cycles: the
+    # cyclic garbage collector, which would walk every kept record again and again, waits until it is done.
+    collect = gc.isenabled()
+    gc.disable()
+    try:
+        _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, logbuf, log_n,
+             float(log_interval), t_stop, run_to)
+    finally:
+        if collect:
+            gc.enable()
+    return BatchResult(plant=plant, states=states, phases=phases, events=events, log=logbuf, log_rows=log_n)
+
+
+def _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, logbuf, log_n, log_interval, t_stop,
+         run_to):
+    """The flight-software loop of :func:`simulate` (arrays updated in place)."""
+    tables = plant.tables
+    loop = software.start(n)
+    # Without records and with no navigation under the parachute, nothing the flight software produces in
+    # the descent is kept: each flight, from the first sample instant it is under its parachute, is flown
+    # to the end alone, in one compiled call, exactly as if it were the only flight of the batch.
+    finish_alone = not software.record and not software.runs_under_parachute()
+    acts_on_plant = software.acts_on_plant
+    expelled = np.zeros(n)
+    # per-panel loads (hinge moments, the deflections' force and moment): look-ups made only when messages are kept
+    fin_loads = software.record and any(getattr(b, "needs_fin_loads", False) for b in software.blocks)
+    finished = np.zeros(n, dtype=bool)
+    descent = False
+    t = 0.0
+    block = None  # the truth block at t, computed with the plant's step to t (None: compute it when needed)
+    step_and_sample = None
+    params = plant.params
+    while True:
+        if block is None or fin_loads:
+            truth = lambda: truth_sample(plant, t, states, phases, aux, deltas, actuator_fm,  # noqa: E731
+                                         fin_loads)
+        else:
+            truth = lambda: truth_from_block(t, states, phases, block)  # noqa: E731
+        ran = software.step(loop, t, truth)
+        if ran and acts_on_plant:
+            delta, fm = software.plant_inputs(loop, n, plant.n_fins)
+            # nothing acts once a flight is under its parachute or down
+            off = phases >= L.DESCENT
+            delta[off] = 0.0
+            fm[off] = 0.0
+            deltas[:] = delta
+            actuator_fm[:] = fm
+            # gas the actuators threw overboard leaves the mass state: CG and inertia follow, eqs. (17)–(18)
+            used = software.expelled_mass(loop, n)
+            states[:, 13] -= used - expelled
+            expelled = used
+        t_next = float(min(software.next_time(loop), t_stop))
+        block = np.empty((n, N_TRUTH))
+        if step_and_sample is None:  # resolved once: the arguments keep their types for the whole flight
+            step_and_sample = entry_point(advance_and_sample, t_next, states, phases, aux, events, params, tables,
+                                          deltas, actuator_fm, logbuf, log_n, log_interval, block)
+        running = step_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm,
+                                  logbuf, log_n, log_interval, block)
+        t = t_next
+        if running == 0 or t >= t_stop - 1e-12:
+            break
+        if phases[0] < L.DESCENT and n == 1:
+            continue  # (the common case of a single flight on ascent, without the batch's reductions)
+        under = phases >= L.DESCENT
+        if finish_alone:
+            new = under & ~finished
+            if new.any():
+                finished |= new
+                software.release(np.flatnonzero(new))
+                if np.all(finished):
+                    deltas[:] = 0.0
+                    actuator_fm[:] = 0.0
+                    run_to(t_stop)
+                    break
+                _finish(plant, np.flatnonzero(new), t_stop, states, phases, aux, events, deltas, logbuf,
+                        log_n, log_interval)
+                block = None
+        elif not descent and under.all():
+            # every flight is under its parachute: the blocks go to their descent rates (IMU and
+            # magnetometer stop, GPS and barometer go on), the plant inputs are zero
+            descent = True
+            deltas[:] = 0.0
+            actuator_fm[:] = 0.0
+            software.enter_descent(loop)
+            block = None
+            if software.next_time(loop) == np.inf:
                 run_to(t_stop)
                 break
-    return BatchResult(plant=plant, states=states, phases=phases, events=events,
-                       log=logbuf, log_rows=log_n)

@@ -25,18 +25,22 @@ from ..dynamics import layout as L
 from ..dynamics.environment import atmosphere_at, wind_at
 from ..dynamics.forces import fin_aero, gravity_at
 from ..dynamics.interpolation import interp1
+from ..dynamics.kernel import advance
 from ..dynamics.frames import body_to_inertial, dcm_bi, inertial_to_body
 from ..dynamics.mass import cg_rate, mass_properties
 from ..dynamics.motion import D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_THRUST, N_DIAG, derivatives
 from ..dynamics.tables import flight_tables
 
-__all__ = ["PlantTruth", "truth_sample", "specific_force_body"]
+__all__ = ["PlantTruth", "truth_sample", "specific_force_body", "advance_and_sample", "truth_from_block", "N_TRUTH",
+           "entry_point"]
 
 # columns of the compiled output
 _POS, _VEL_I, _VEL_B, _QUAT, _OMEGA, _OMEGA_DOT, _ACC_I, _SF_B = 0, 3, 6, 9, 13, 16, 19, 22
 _MASS, _XCG, _XCG_RATE, _AGL, _P, _T, _RHO, _A = 25, 26, 27, 28, 29, 30, 31, 32
 _WIND, _AIRSPEED, _MACH, _QBAR, _ALPHA, _THRUST = 33, 36, 37, 38, 39, 40
 _N_OUT = 41
+#: Columns of the compiled truth block (:func:`advance_and_sample`).
+N_TRUTH = _N_OUT
 
 
 @dataclass(frozen=True)
@@ -217,6 +221,81 @@ def _truth_batch(t, states, phases, aux, params, tables, deltas, actuator_fm, ou
                          normal, station, control)
 
 
+@njit(cache=True)
+def advance_and_sample(t_target, states, phases, aux, events, params, tables, deltas, actuator_fm, log, log_n,
+                       log_interval, out):
+    """:func:`gncsim.dynamics.kernel.advance` to ``t_target``, then the truth block of every flight there.
+
+    One compiled call where the flight loop would make two (the plant's step to the next sample instant
+    and the truth the blocks due there read); ``out`` (N, N_TRUTH) is filled as :func:`truth_sample` fills
+    it. Returns the number of flights still running.
+    """
+    running = advance(t_target, states, phases, aux, events, params, tables, deltas, actuator_fm, log, log_n,
+                      log_interval)
+    n, n_fins = states.shape[0], deltas.shape[1]
+    _truth_batch(t_target, states, phases, aux, params, tables, deltas, actuator_fm, out,
+                 np.empty((n, 2, n_fins)), np.empty((n, n_fins, 6)), False)
+    return running
+
+
+def entry_point(dispatcher, *args):
+    """The compiled function of ``dispatcher`` for arguments of the types of ``args``, without type dispatch.
+
+    A compiled function called from Python first works out the types of its arguments; for the nested
+    tables of the plant that costs more than the plant's step itself. A loop that calls it again and again
+    with arguments of the same types (the same arrays, new arrays of the same dtype, shape kind and
+    layout) resolves it once here. When numba cannot tell, the dispatcher itself is returned.
+    """
+    try:
+        from numba import typeof
+
+        return dispatcher.compile(tuple(typeof(a) for a in args))
+    except Exception:  # any numba version that does not expose it: the ordinary call
+        return dispatcher
+
+
+#: Field of :class:`PlantTruth` → its columns in the truth block.
+_FIELD_COLUMNS = {
+    "position_enu": slice(_POS, _POS + 3), "velocity_enu": slice(_VEL_I, _VEL_I + 3),
+    "velocity_body": slice(_VEL_B, _VEL_B + 3), "quaternion": slice(_QUAT, _QUAT + 4),
+    "omega_body": slice(_OMEGA, _OMEGA + 3), "omega_dot_body": slice(_OMEGA_DOT, _OMEGA_DOT + 3),
+    "accel_inertial": slice(_ACC_I, _ACC_I + 3), "specific_force_body": slice(_SF_B, _SF_B + 3),
+    "mass": _MASS, "xcg": _XCG, "xcg_rate": _XCG_RATE, "altitude_agl": _AGL, "pressure": _P, "temperature": _T,
+    "density": _RHO, "speed_of_sound": _A, "wind_enu": slice(_WIND, _WIND + 3), "airspeed": _AIRSPEED,
+    "mach": _MACH, "dynamic_pressure": _QBAR, "alpha": _ALPHA,
+}
+
+
+class _SampledTruth(PlantTruth):
+    """A :class:`PlantTruth` whose fields are views of one truth block, each made when it is first read.
+
+    A sample instant makes one of these; the blocks due there read a few of its fields. It is a
+    PlantTruth in every other respect (fields, ``dataclasses.fields``/``replace``, repr, pickling).
+    """
+
+    def __getattr__(self, name):
+        col = _FIELD_COLUMNS.get(name)
+        block = self.__dict__.get("_block")
+        if col is None or block is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        value = block[:, col]
+        self.__dict__[name] = value
+        return value
+
+
+def truth_from_block(t: float, states: np.ndarray, phases: np.ndarray, out: np.ndarray) -> PlantTruth:
+    """The :class:`PlantTruth` of a truth block ``out`` (N, N_TRUTH) at ``t``: its fields are read-only views of it."""
+    out.flags.writeable = False  # the fields are views of one block: no block may edit what the others read
+    truth = object.__new__(_SampledTruth)
+    d = truth.__dict__
+    d["t"] = float(t)
+    d["state"] = states.copy()
+    d["phase"] = phases.copy()
+    d["thrust"] = out[:, _THRUST]  # (a field with a default: the class attribute would hide the view)
+    d["_block"] = out
+    return truth
+
+
 def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: np.ndarray,
                  deltas: np.ndarray, actuator_fm: np.ndarray | None = None, fin_loads: bool = True) -> PlantTruth:
     """The truth of every flight of ``plant`` at time ``t``, computed in one compiled call.
@@ -240,7 +319,8 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
     Returns
     -------
     PlantTruth
-        Arrays over the batch; they do not alias the plant's arrays.
+        Arrays over the batch; they do not alias the plant's arrays. The fields other than ``state`` and
+        ``phase`` are read-only views of one array made for this sample.
 
     Examples
     --------
@@ -251,30 +331,25 @@ def truth_sample(plant, t: float, states: np.ndarray, phases: np.ndarray, aux: n
     n = states.shape[0]
     if actuator_fm is None:
         actuator_fm = np.zeros((n, 6))
-    deltas = np.ascontiguousarray(deltas, dtype=float)
+    deltas, phases, actuator_fm = np.asarray(deltas), np.asarray(phases), np.asarray(actuator_fm)
+    if deltas.dtype != np.float64 or not deltas.flags.c_contiguous:
+        deltas = np.ascontiguousarray(deltas, dtype=float)
     if deltas.shape[1] < 1:
         deltas = np.zeros((n, 1))
+    if phases.dtype != np.int64 or not phases.flags.c_contiguous:
+        phases = np.ascontiguousarray(phases, dtype=np.int64)
+    if actuator_fm.dtype != np.float64 or not actuator_fm.flags.c_contiguous:
+        actuator_fm = np.ascontiguousarray(actuator_fm, dtype=float)
     out = np.empty((n, _N_OUT))
     fin_out = np.empty((n, 2, deltas.shape[1]))
     fin_control = np.empty((n, deltas.shape[1], 6))
-    _truth_batch(float(t), states, np.ascontiguousarray(phases, dtype=np.int64), aux, plant.params, plant.tables,
-                 deltas, np.ascontiguousarray(actuator_fm, dtype=float), out, fin_out, fin_control, bool(fin_loads))
-    n_fins = plant.n_fins
-
-    def cols(a, b):
-        return out[:, a:b].copy()
-
-    return PlantTruth(
-        t=float(t), state=states.copy(), phase=np.array(phases, copy=True),
-        position_enu=cols(_POS, _POS + 3), velocity_enu=cols(_VEL_I, _VEL_I + 3), velocity_body=cols(_VEL_B, _VEL_B + 3),
-        quaternion=cols(_QUAT, _QUAT + 4), omega_body=cols(_OMEGA, _OMEGA + 3),
-        omega_dot_body=cols(_OMEGA_DOT, _OMEGA_DOT + 3), accel_inertial=cols(_ACC_I, _ACC_I + 3),
-        specific_force_body=cols(_SF_B, _SF_B + 3), mass=out[:, _MASS].copy(), xcg=out[:, _XCG].copy(),
-        xcg_rate=out[:, _XCG_RATE].copy(), altitude_agl=out[:, _AGL].copy(), pressure=out[:, _P].copy(),
-        temperature=out[:, _T].copy(), density=out[:, _RHO].copy(), speed_of_sound=out[:, _A].copy(),
-        wind_enu=cols(_WIND, _WIND + 3), airspeed=out[:, _AIRSPEED].copy(), mach=out[:, _MACH].copy(),
-        dynamic_pressure=out[:, _QBAR].copy(), alpha=out[:, _ALPHA].copy(), thrust=out[:, _THRUST].copy(),
-        fin_normal_force=fin_out[:, 0, :n_fins].copy() if fin_loads else None,
-        fin_cp_station=fin_out[:, 1, :n_fins].copy() if fin_loads else None,
-        fin_deflection_force_moment=fin_control[:, :n_fins].copy() if fin_loads else None,
-    )
+    _truth_batch(float(t), states, phases, aux, plant.params, plant.tables, deltas, actuator_fm, out,
+                 fin_out, fin_control, bool(fin_loads))
+    truth = truth_from_block(t, states, phases, out)
+    if fin_loads:  # per-panel loads, looked up only when asked (hinge moments, the deflections' force and moment)
+        n_fins = plant.n_fins
+        d = truth.__dict__
+        d["fin_normal_force"] = fin_out[:, 0, :n_fins].copy()
+        d["fin_cp_station"] = fin_out[:, 1, :n_fins].copy()
+        d["fin_deflection_force_moment"] = fin_control[:, :n_fins].copy()
+    return truth

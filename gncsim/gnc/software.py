@@ -10,6 +10,14 @@ gets one, or the loop is not built. The blocks then run in dependency order
 (sensors → navigation → controller → actuators, paper Fig. 1).
 
 :meth:`FlightSoftware.wiring` prints the graph with its rates.
+
+Under the parachute the 3-DOF descent (eq. (16)) has no attitude. Once every
+flight of the batch is in it, each block runs at its descent rate
+(:func:`descent_rate`): sensors and navigation at 10 Hz on their own grids
+(GPS and barometer give navigation a position to landing; the IMU's
+accelerometer still reads the canopy's drag, its gyro only its errors), the
+magnetometer, which needs the attitude, stops, and so do controllers and
+actuators.
 """
 
 from __future__ import annotations
@@ -22,10 +30,11 @@ from ..flight.truth import PlantTruth
 from .blocks import Block, Schedule
 from .messages import PLANT_INPUTS, BodyForceMoment, ExpelledMass, FinDeflections, Message
 
-__all__ = ["FlightSoftware", "WiringError", "Connection"]
+__all__ = ["FlightSoftware", "WiringError", "Connection", "descent_rate", "DESCENT_RATE_HZ"]
 
 _KIND_ORDER = {"sensor": 0, "navigation": 1, "controller": 2, "actuator": 3}
 PLANT = "plant"
+_TRUTH = (PLANT, "truth")
 
 
 class WiringError(ValueError):
@@ -77,8 +86,8 @@ class FlightSoftware:
     order : list of Block
         Execution order at a sample instant.
     records : dict
-        ``{block name: [(t, {port: message}), ...]}`` when ``record`` is set, and ``records["plant"]``:
-        ``[(t, {"truth": PlantTruth})]`` at every instant some block ran.
+        ``{block name: [(t, {port: message}), ...]}`` when ``record`` is set; ``records["plant"]`` holds
+        ``(t, {"truth": PlantTruth})`` at every instant some block ran.
 
     Raises
     ------
@@ -100,6 +109,7 @@ class FlightSoftware:
     records: dict = field(default_factory=dict)
 
     def __post_init__(self):
+        self._released: dict[int, dict] = {}
         self.blocks = list(self.blocks)
         self.connections: list[Connection] = []
         self.order: list[Block] = []
@@ -200,46 +210,95 @@ class FlightSoftware:
         for b in self.blocks:
             b.reset(n)
         self.records = {}
-        return _LoopState({b.name: Schedule(b.rate_hz) for b in self.blocks}, {})
+        self._released = {}
+        schedules = {b.name: Schedule(b.rate_hz) for b in self.blocks}
+        plan = []
+        for b in self.order:
+            wires = tuple((c.input, (c.producer, c.output)) for c in self.connections if c.consumer == b.name)
+            plan.append((b, schedules[b.name], wires, dict(b.outputs)))
+        return _LoopState(schedules, {}, plan, list(schedules.values()))
 
     def next_time(self, state: "_LoopState") -> float:
         """The next sample instant of any block."""
-        return min((s.next_time for s in state.schedules.values()), default=np.inf)
+        return min([s.next_time for s in state.timeline], default=np.inf)
+
+    def runs_under_parachute(self) -> bool:
+        """Whether a navigation block runs in the descent (its rate there, :func:`descent_rate`, is not 0).
+
+        Sensors alone under the parachute feed nothing that is kept when no records are: the loop
+        (:func:`gncsim.flight.simulation.simulate`) then ends a flight's flight software at its parachute.
+        """
+        return any(getattr(b, "kind", "") not in ("sensor", "controller", "actuator") and descent_rate(b) != 0.0
+                   for b in self.blocks)
+
+    def metrics(self, k: int) -> dict[str, float]:
+        """Contract C1: every block's ``metrics(k)`` of flight ``k``, as ``{'<block name>.<key>': value}``.
+
+        For a flight the loop has already let go (:meth:`release`), the values it had then.
+        """
+        frozen = self._released.get(k)
+        if frozen is not None:
+            return dict(frozen)
+        out: dict[str, float] = {}
+        for b in self.blocks:
+            metrics = getattr(b, "metrics", None)
+            if callable(metrics):
+                for key, v in metrics(k).items():
+                    out[f"{b.name}.{key}"] = float(v)
+        return out
+
+    def release(self, indices) -> None:
+        """Flights ``indices`` leave the loop (flown to the end alone): keep their metrics as they are now.
+
+        The blocks go on running for the whole batch, but what they do for these flights from now on is
+        not theirs; so a flight's metrics do not depend on the other flights of its batch.
+        """
+        for k in indices:
+            k = int(k)
+            if k not in self._released:
+                self._released[k] = self.metrics(k)
+
+    def enter_descent(self, state: "_LoopState") -> None:
+        """Every flight of the batch is under its parachute: every block runs at its descent rate from now on."""
+        for b, schedule, _, _ in state.plan:
+            schedule.thin(descent_rate(b))
 
     def step(self, state: "_LoopState", t: float, truth) -> bool:
         """Run every block due at ``t`` in order; returns whether any block ran.
 
         ``truth`` is the plant's :class:`~gncsim.flight.truth.PlantTruth` at ``t``
         (a callable returning it is accepted, so that it is computed only when
-        a block is due).
+        a block is due). With :attr:`record` set, ``records["plant"]`` gets the
+        truth of every instant some block ran.
         """
-        due = [b for b in self.order if state.schedules[b.name].is_due(t)]
-        if not due:
-            return False
-        if callable(truth):
-            truth = truth()
-        state.latest[(PLANT, "truth")] = truth
-        if self.record:
-            self.records.setdefault(PLANT, []).append((t, {"truth": truth}))
-        for b in due:
-            inputs = {}
-            for c in self.connections:
-                if c.consumer == b.name:
-                    inputs[c.input] = state.latest[(c.producer, c.output)]
-            out = b.step(t, inputs)
-            missing = set(b.outputs) - set(out)
-            if missing:
-                raise RuntimeError(f"{_kind(b)} {b.name!r} did not produce its output(s) {sorted(missing)}")
+        due_before = t + 1e-9
+        latest = state.latest
+        ran = False
+        for b, schedule, wires, declared in state.plan:
+            if schedule.next_time > due_before:
+                continue
+            if not ran:
+                ran = True
+                if callable(truth):
+                    truth = truth()
+                latest[_TRUTH] = truth
+                if self.record:
+                    self.records.setdefault(PLANT, []).append((t, {"truth": truth}))
+            out = b.step(t, {port: latest[key] for port, key in wires})
+            if out.keys() != declared.keys():
+                missing = set(declared) - set(out)
+                if missing:
+                    raise RuntimeError(f"{_kind(b)} {b.name!r} did not produce its output(s) {sorted(missing)}")
             for port, msg in out.items():
-                want = b.outputs.get(port)
+                want = declared.get(port)
                 if want is None or not isinstance(msg, want):
                     raise RuntimeError(f"{_kind(b)} {b.name!r} returned {type(msg).__name__} on {port!r}; "
                                        f"it declares {getattr(want, '__name__', 'no such port')}")
-                state.latest[(b.name, port)] = msg
-            state.schedules[b.name].advance(t)
+                latest[(b.name, port)] = msg
+            schedule.advance(t)
             if self.record:
                 self.records.setdefault(b.name, []).append((t, dict(out)))
-        return True
+        return ran
 
     def plant_inputs(self, state: "_LoopState", n: int, n_fins: int) -> tuple[np.ndarray, np.ndarray]:
         """Fin deflections ``(N, n_fins)`` and body force/moment ``(N, 6)``: the sums of the latest messages."""
@@ -275,6 +334,28 @@ class FlightSoftware:
 class _LoopState:
     schedules: dict[str, Schedule]
     latest: dict[tuple[str, str], Message]
+    plan: list = field(default_factory=list)  # (block, schedule, ((port, source key), ...), outputs) in order
+    timeline: list = field(default_factory=list)  # the schedules, for the next instant
+
+
+#: Rate under the parachute of a sensor or navigation block that does not set its own, Hz (on its own grid).
+DESCENT_RATE_HZ = 10.0
+
+
+def descent_rate(block) -> float:
+    """A block's rate under the parachute, Hz (:attr:`gncsim.gnc.blocks.Block.descent_rate_hz`).
+
+    A block that sets it gets it (0: it stops; its own rate or more, e.g. ``math.inf``: its own rate).
+    Otherwise (None) a sensor or a navigation block runs at :data:`DESCENT_RATE_HZ` (every m-th sample of
+    its own grid, so sensors and filter still sample together), and a controller or an actuator stops
+    (nothing acts under a parachute).
+    """
+    rate = getattr(block, "descent_rate_hz", None)
+    if rate is not None:
+        return float(rate)
+    if getattr(block, "kind", "") in ("controller", "actuator"):
+        return 0.0
+    return DESCENT_RATE_HZ
 
 
 def _kind(block) -> str:
