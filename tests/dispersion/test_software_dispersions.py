@@ -54,7 +54,6 @@ def test_flight_software_fields_resolve_by_short_name_or_path(sensors_rocket, na
     (SENSORS, "sensors.imu.offset[0]", "shapes the flight-software loop"),
     (SENSORS, "sensors.seed", "shapes the flight-software loop"),
     (SENSORS, "sensors.gps.nope_m", "not a field of the rocket file's flight software"),
-    (SENSORS, "navigation_covariance_scale", "not a field of the rocket file's flight software"),
     (SENSORS, "sensors.imu.accelerometer.vrw_mps_per_rt_h", "is a list: disperse one element"),
     (ROOT / "rockets" / "calisto.yaml", "gps_horizontal_accuracy", "not set in this rocket file"),
     (ROOT / "rockets" / "calisto.yaml", "accelerometer_noise_scale", "has no sensors.imu.accelerometer"),
@@ -122,11 +121,19 @@ def test_monte_carlo_with_sensors_is_bit_identical_across_worker_counts(sensors_
     loaded, model = sensors_rocket
     study = make_study(loaded, {"wet_mass": {"gaussian": 0.3}, "gps_horizontal_accuracy": {"uniform": [1.0, 4.0]},
                                 "accelerometer_noise_scale": {"uniform": [0.5, 2.0]}}, model=model)
-    one = run_montecarlo(study, 6, seed=21, out=tmp_path / "one", workers=1, progress=False)
+    # the same batches (an EKF navigates under the parachute, so a flight's descent depends on its batch: fixed by the
+    # batch size, not by the worker count)
+    one = run_montecarlo(study, 6, seed=21, out=tmp_path / "one", workers=1, batch_size=2, progress=False)
     two = run_montecarlo(study, 6, seed=21, out=tmp_path / "two", workers=2, batch_size=2, progress=False)
     a = pq.read_table(one.results_path).sort_by("sample")
     b = pq.read_table(two.results_path).sort_by("sample")
-    assert a.equals(b)
+    assert a.schema == b.schema
+    for name in a.column_names:  # bit for bit; NaN where a value does not exist (attitude under the parachute)
+        x, y = a.column(name).to_numpy(zero_copy_only=False), b.column(name).to_numpy(zero_copy_only=False)
+        if x.dtype.kind == "f":
+            assert np.array_equal(x, y, equal_nan=True), name
+        else:
+            assert list(x) == list(y), name
     assert set(a.column("status").to_pylist()) == {"ok"}
 
 
@@ -159,15 +166,19 @@ def test_a_navigation_under_the_parachute_makes_batches_by_sample_index(tmp_path
     the workers, and so are the results."""
     from gncsim.dispersion.runner import default_batch_size
 
-    loaded, model = sensors_rocket
-    text = SENSORS.read_text().replace("navigation: {type: truth, rate_hz: 100}",
-                                       "navigation: {type: 'tests.dispersion.descent_navigation:DescentNavigation', "
-                                       "rate_hz: 100}")
-    text = text.replace("data/", str(ROOT / "rockets" / "data") + "/")
-    path = tmp_path / "descent_nav.yaml"
-    path.write_text(text)
-    nav = make_study(load_rocket_file(path), {"wet_mass": {"gaussian": 0.3}})
-    plain = make_study(loaded, {"wet_mass": {"gaussian": 0.3}}, model=model)
+    original = SENSORS.read_text().replace("data/", str(ROOT / "rockets" / "data") + "/")
+    assert "navigation: {type: ekf}" in original
+
+    def study_with(navigation, name):
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(original.replace("navigation: {type: ekf}", navigation))
+        return make_study(load_rocket_file(path), {"wet_mass": {"gaussian": 0.3}})
+
+    nav = study_with("navigation: {type: 'tests.dispersion.descent_navigation:DescentNavigation', rate_hz: 100}",
+                     "descent_nav")
+    plain = study_with("navigation: {type: truth, rate_hz: 100}", "truth_nav")
+    ekf = study_with("navigation: {type: ekf}", "ekf")
+    assert default_batch_size(ekf, 400, 8) == 25  # the EKF navigates to landing too
     assert {default_batch_size(nav, 400, w) for w in (1, 2, 8)} == {25}
     assert default_batch_size(plain, 400, 1) == 25 and default_batch_size(plain, 400, 8) == 13
     run = run_montecarlo(nav, 2, seed=4, out=tmp_path / "nav", workers=1, progress=False)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -26,16 +27,26 @@ def sensors_rocket():
     return loaded, build_model(loaded)
 
 
+@pytest.fixture(scope="module")
+def truth_navigation_rocket(sensors_rocket):
+    """The sensor rocket with truth navigation, which stops at the parachute (an EKF keeps navigating to landing)."""
+    loaded, model = sensors_rocket
+    nav = loaded.config.navigation.model_copy(update={"type": "truth", "rate_hz": 100.0})
+    loaded = dataclasses.replace(loaded, config=loaded.config.model_copy(update={"navigation": nav}))
+    return loaded, model
+
+
 def _two_masses(model):
     plant = build_plant(model, 2)
     assert apply_values(plant.params[1], {"wet_mass": 19.8}, model) == ""
     return plant
 
 
-def test_a_flight_of_a_batch_flies_as_it_flies_alone(sensors_rocket):
+def test_a_flight_of_a_batch_flies_as_it_flies_alone(truth_navigation_rocket):
     """Without records each flight leaves the loop at its own parachute: the other flight's later descent does
     not change its trajectory, to the last bit."""
-    loaded, model = sensors_rocket
+    loaded, model = truth_navigation_rocket
+    assert not build_flight_software(loaded, model).runs_under_parachute()
     plant = _two_masses(model)
     sw = build_flight_software(loaded, model, seeds=[3, 4])
     sw.record = False

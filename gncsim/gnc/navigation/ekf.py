@@ -66,6 +66,15 @@ EARTH_RADIUS = 6_356_766.0
 _LAUNCH_ACCEL = 2.0 * 9.80665  # |f| above which the filter considers the rocket launched
 
 
+def _per_flight_rows(a, n: int) -> np.ndarray:
+    """``a`` as one row per flight, ``(n, ...)``: a per-flight array (a dispersed sensor field, contract C3) as it is,
+    a value shared by the batch repeated."""
+    a = np.asarray(a, dtype=float)
+    if a.ndim == 2 and a.shape[0] == n:
+        return np.ascontiguousarray(a)
+    return np.ascontiguousarray(np.broadcast_to(a, (n,) + a.shape))
+
+
 def _per_flight(value, n: int, what: str) -> np.ndarray:
     a = np.asarray(value, dtype=float)
     if a.ndim == 0:
@@ -256,7 +265,7 @@ class ErrorStateEkf(Block):
         self.pad_pressure = np.full(n, np.nan)
         self._baro_lagged = None
         self.innovations: dict[str, list] = {"gps": [], "baro": [], "mag": []}
-        self._tile = lambda a: np.ascontiguousarray(np.broadcast_to(a, (n,) + np.shape(a)), dtype=float)
+        self._tile = lambda a: _per_flight_rows(a, n)
         self._q = tuple(self._tile(q) for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
         self._q_descent = np.full(n, self.q_descent)
 
