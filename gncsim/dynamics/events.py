@@ -13,7 +13,7 @@ from numba import njit
 from . import layout as L
 from .bookkeeping import A_APOGEE, A_LIFTOFF, A_NEXT_CHUTE, A_PEND_IDX, A_RX, A_RY, A_RZ
 from .frames import up_velocity
-from .motion import D_RAIL_ACCEL, derivatives, rk4_step
+from .motion import D_RAIL_ACCEL, derivatives, rk4_step_work
 
 __all__ = ["EVENT_NONE", "EVENT_RAIL", "EVENT_APOGEE", "EVENT_ALTITUDE", "EVENT_LANDING", "event_value",
            "detect_event", "locate", "liftoff_in_step", "locate_liftoff"]
@@ -67,15 +67,16 @@ def detect_event(phase, x, x_new, prm, aux):
     return kind, value
 
 
-@njit(cache=True)
-def locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, out, diag0):
+@njit(cache=True, _nrt=False)
+def locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, out, diag0, work):
     """Step size in (0, h] at which event ``kind`` crosses zero (Illinois false position).
 
-    Leaves the state at that instant in ``out`` and returns the step size.
+    Leaves the state at that instant in ``out`` and returns the step size. ``work`` is the RK4
+    scratch (:func:`~gncsim.dynamics.motion.new_work`).
     """
     g_lo = event_value(kind, x, prm, aux, value)
     lo, hi = 0.0, h
-    rk4_step(t, x, h, phase, aux, prm, tab, delta, act, out, diag0)
+    rk4_step_work(t, x, h, phase, aux, prm, tab, delta, act, out, diag0, work)
     g_hi = event_value(kind, out, prm, aux, value)
     side = 0
     hm = hi
@@ -86,7 +87,7 @@ def locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, out, diag0):
             hm = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
         if hm <= lo or hm >= hi:
             hm = 0.5 * (lo + hi)
-        rk4_step(t, x, hm, phase, aux, prm, tab, delta, act, out, diag0)
+        rk4_step_work(t, x, hm, phase, aux, prm, tab, delta, act, out, diag0, work)
         gm = event_value(kind, out, prm, aux, value)
         if abs(gm) < 1e-10 or hi - lo < 1e-10:
             break
@@ -103,7 +104,7 @@ def locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, out, diag0):
     return hm
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def liftoff_in_step(t, x, h, prm, aux, tab, delta, act, x_new, diag0, dx, diag):
     """Whether the rocket, held on the pad at the step start, lifts off inside the step.
 
@@ -117,15 +118,16 @@ def liftoff_in_step(t, x, h, prm, aux, tab, delta, act, x_new, diag0, dx, diag):
     return diag[D_RAIL_ACCEL] > 0.0
 
 
-@njit(cache=True)
-def locate_liftoff(t, x, h, prm, aux, tab, delta, act, out, diag0, dx, diag):
+@njit(cache=True, _nrt=False)
+def locate_liftoff(t, x, h, prm, aux, tab, delta, act, out, diag0, dx, diag, work):
     """Step size in (0, h] at which the held rocket's along-rail acceleration crosses zero (Illinois).
 
-    Leaves the state at that instant in ``out`` and returns the step size.
+    Leaves the state at that instant in ``out`` and returns the step size. ``work`` is the RK4
+    scratch (:func:`~gncsim.dynamics.motion.new_work`).
     """
     lo, hi = 0.0, h
     g_lo = -1.0
-    rk4_step(t, x, h, L.RAIL, aux, prm, tab, delta, act, out, diag0)
+    rk4_step_work(t, x, h, L.RAIL, aux, prm, tab, delta, act, out, diag0, work)
     derivatives(t + h, out, L.RAIL, aux, prm, tab, delta, act, dx, diag)
     g_hi = diag[D_RAIL_ACCEL]
     # the start value: the unclamped acceleration at the step start
@@ -137,7 +139,7 @@ def locate_liftoff(t, x, h, prm, aux, tab, delta, act, out, diag0, dx, diag):
         hm = (lo * g_hi - hi * g_lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
         if hm <= lo or hm >= hi:
             hm = 0.5 * (lo + hi)
-        rk4_step(t, x, hm, L.RAIL, aux, prm, tab, delta, act, out, diag0)
+        rk4_step_work(t, x, hm, L.RAIL, aux, prm, tab, delta, act, out, diag0, work)
         derivatives(t + hm, out, L.RAIL, aux, prm, tab, delta, act, dx, diag)
         gm = diag[D_RAIL_ACCEL]
         if abs(gm) < 1e-12 or hi - lo < 1e-12:

@@ -15,7 +15,7 @@ from numba import njit
 
 from . import layout as L
 from .bookkeeping import A_CDA, A_CDA0, A_FILL_T, A_OPEN_IDX, A_OPEN_T, A_VOL0
-from .interpolation import interp1, interp2
+from .interpolation import bracket, bracket_near, grid_bracket, interp1, lerp1, lerp2
 
 __all__ = [
     "thrust_at", "next_thrust_breakpoint", "gravity_at", "gravity_body", "body_aero", "fin_aero", "aero_forces",
@@ -71,7 +71,7 @@ def gravity_body(c, m, g):
 
 # ----------------------------------------------------------------- aerodynamics F_B^a, M_B^a
 @njit(cache=True, inline="always")
-def body_aero(prm, mach_g, alpha_g, ca_tab, cn_tab, xcp_tab, cmq_tab, u, v, w, vair, vperp, alpha, mach, qbar, xcg,
+def body_aero(prm, mi, mf, mi1, alpha_g, ca_tab, cn_tab, xcp_tab, cmq_tab, u, v, w, vair, vperp, alpha, qbar, xcg,
               q_rate, r_rate):
     """Body axial and normal force and its moment about the CG, with pitch damping (section IV.B).
 
@@ -80,8 +80,9 @@ def body_aero(prm, mach_g, alpha_g, ca_tab, cn_tab, xcp_tab, cmq_tab, u, v, w, v
     force in the plane of the total angle of attack α at the body CP, and the
     damping moment of C_mq. ``ca_tab`` is the power-on or power-off CA table,
     ``cn_tab``/``xcp_tab``/``cmq_tab`` the body CN, CP station and C_mq tables of
-    the flight's :class:`~gncsim.dynamics.tables.AeroSet`. Returns
-    ``(fx, fy, fz, mx, my, mz)`` in the body frame.
+    the flight's :class:`~gncsim.dynamics.tables.AeroSet`; ``(mi, mf, mi1)`` the flight's Mach
+    number on their Mach grid (:func:`~gncsim.dynamics.interpolation.grid_bracket`), shared by
+    every table. Returns ``(fx, fy, fz, mx, my, mz)`` in the body frame.
     """
     sref = prm[L.P_REF_AREA]
     dref = prm[L.P_REF_LENGTH]
@@ -92,11 +93,12 @@ def body_aero(prm, mach_g, alpha_g, ca_tab, cn_tab, xcp_tab, cmq_tab, u, v, w, v
     may = 0.0
     maz = 0.0
     a_tab = alpha if alpha <= math.pi / 2 else math.pi - alpha
-    ca = interp2(mach_g, alpha_g, ca_tab, mach, a_tab)
+    aj, af = bracket(alpha_g, a_tab)
+    ca = lerp2(ca_tab, mi, mf, mi1, aj, af)
     fax = -prm[L.P_K_CA] * qbar * sref * ca * (1.0 if u >= 0.0 else -1.0)
     if vperp > 1.0e-9:
-        cn = interp2(mach_g, alpha_g, cn_tab, mach, a_tab) * prm[L.P_K_CN]
-        xcp = interp2(mach_g, alpha_g, xcp_tab, mach, a_tab)
+        cn = lerp2(cn_tab, mi, mf, mi1, aj, af) * prm[L.P_K_CN]
+        xcp = lerp2(xcp_tab, mi, mf, mi1, aj, af)
         fn = qbar * sref * cn
         fny = -fn * v / vperp
         fnz = -fn * w / vperp
@@ -106,7 +108,7 @@ def body_aero(prm, mach_g, alpha_g, ca_tab, cn_tab, xcp_tab, cmq_tab, u, v, w, v
         may += -arm * fnz
         maz += arm * fny
     # body pitch damping
-    cmq = interp1(mach_g, cmq_tab, mach)
+    cmq = lerp1(cmq_tab, mi, mf, mi1)
     kd = qbar * sref * dref * cmq * dref / (2.0 * vair)
     may += kd * q_rate
     maz += kd * r_rate
@@ -114,25 +116,26 @@ def body_aero(prm, mach_g, alpha_g, ca_tab, cn_tab, xcp_tab, cmq_tab, u, v, w, v
 
 
 @njit(cache=True, inline="always")
-def fin_aero(prm, mach_g, alpha_g, fin_set, fin_theta, fin_cant, fin_cn, fin_xcp, fin_rcp, delta, u, v, w,
-             p_rate, q_rate, r_rate, xcg, mach, rho, a_snd, fy, fz, mx, my, mz):
+def fin_aero(prm, mach_g, mi, mf, mi1, alpha_g, fin_set, fin_cos, fin_sin, fin_cant, fin_cn, fin_xcp, fin_rcp, delta,
+             u, v, w, p_rate, q_rate, r_rate, xcg, rho, a_snd, fy, fz, mx, my, mz):
     """Adds every fin panel's normal force and moment to the sums ``fy, fz, mx, my, mz`` (section IV.B).
 
-    Each panel i at roll position θ_i gets its own local velocity at its CP
-    (air-relative velocity plus ω × r), its local angle of attack minus its
-    cant and deflection δ_i, and its local Mach number; its normal force acts
+    Each panel i at roll position θ_i (``fin_cos``, ``fin_sin``: cos θ_i, sin θ_i) gets its own
+    local velocity at its CP (air-relative velocity plus ω × r), its local angle of attack minus
+    its cant and deflection δ_i, and its local Mach number; its normal force acts
     along e_n = (0, −sin θ, cos θ). This is the fin part of F_B^a and M_B^a of
     eq. (14) and eq. (15). The fin arrays are those of the flight's
     :class:`~gncsim.dynamics.tables.FlightFins` and
-    :class:`~gncsim.dynamics.tables.AeroSet`. Returns the updated ``(fy, fz, mx, my, mz)``.
+    :class:`~gncsim.dynamics.tables.AeroSet`; ``(mi, mf, mi1)`` the flight's Mach number on
+    ``mach_g`` (:func:`~gncsim.dynamics.interpolation.grid_bracket`). Returns the updated ``(fy, fz, mx, my, mz)``.
     """
     sref = prm[L.P_REF_AREA]
-    for j in range(fin_theta.shape[0]):
+    aj = 0
+    for j in range(fin_cos.shape[0]):
         s = fin_set[j]
-        th = fin_theta[j]
-        ct, st = math.cos(th), math.sin(th)
+        ct, st = fin_cos[j], fin_sin[j]
         rcp = fin_rcp[s]
-        xf = xcg - interp1(mach_g, fin_xcp[s], mach)
+        xf = xcg - lerp1(fin_xcp[s], mi, mf, mi1)
         ry, rz = rcp * ct, rcp * st
         # local velocity at the fin CP: v_air + ω × r
         lu = u + q_rate * rz - r_rate * ry
@@ -148,7 +151,14 @@ def fin_aero(prm, mach_g, alpha_g, fin_set, fin_theta, fin_cant, fin_cn, fin_xcp
         if aa > math.pi / 2:
             aa = math.pi / 2
         qf = 0.5 * rho * lspeed * lspeed
-        cnf = interp2(mach_g, alpha_g, fin_cn[s], lspeed / a_snd, aa) * prm[L.P_K_CN]
+        # the panel's local Mach number is near the flight's: its interval is tried first
+        if mi1 == mi:
+            li, lf, li1 = mi, mf, mi1
+        else:
+            li, lf = bracket_near(mach_g, lspeed / a_snd, mi)
+            li1 = li + 1
+        aj, af = bracket_near(alpha_g, aa, aj)
+        cnf = lerp2(fin_cn[s], li, lf, li1, aj, af) * prm[L.P_K_CN]
         fmag = -sgn * qf * sref * cnf  # along e_n
         fyj = -st * fmag
         fzj = ct * fmag
@@ -180,12 +190,14 @@ def aero_forces(prm, aero, fins, delta, u, v, w, vair, vperp, alpha, mach, qbar,
     may = 0.0
     maz = 0.0
     if vair > 1.0e-6:
-        fax, fay, faz, max_, may, maz = body_aero(prm, mach_g, alpha_g, aero.ca_on if powered else aero.ca_off,
+        mi, mf, mi1 = grid_bracket(mach_g, mach)  # one search for every table on the Mach grid
+        fax, fay, faz, max_, may, maz = body_aero(prm, mi, mf, mi1, alpha_g, aero.ca_on if powered else aero.ca_off,
                                                   aero.body_cn, aero.body_xcp, aero.body_cmq, u, v, w, vair, vperp,
-                                                  alpha, mach, qbar, xcg, q_rate, r_rate)
-        fay, faz, max_, may, maz = fin_aero(prm, mach_g, alpha_g, fins.fin_set, fins.theta, fins.cant, aero.fin_cn,
-                                            aero.fin_xcp, aero.fin_rcp, delta, u, v, w, p_rate, q_rate, r_rate, xcg,
-                                            mach, rho, a_snd, fay, faz, max_, may, maz)
+                                                  alpha, qbar, xcg, q_rate, r_rate)
+        fay, faz, max_, may, maz = fin_aero(prm, mach_g, mi, mf, mi1, alpha_g, fins.fin_set, fins.cos_theta,
+                                            fins.sin_theta, fins.cant, aero.fin_cn, aero.fin_xcp, aero.fin_rcp,
+                                            delta, u, v, w, p_rate, q_rate, r_rate, xcg, rho, a_snd,
+                                            fay, faz, max_, may, maz)
     kcm = prm[L.P_K_CM]
     return fax, fay, faz, max_ * kcm, may * kcm, maz * kcm
 

@@ -11,7 +11,8 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["dcm_bi", "quat_from_dcm_bi", "body_to_inertial", "inertial_to_body", "up_velocity", "quaternion_rate"]
+__all__ = ["dcm_bi", "dcm_bi_tuple", "quat_from_dcm_bi", "body_to_inertial", "inertial_to_body", "body_to_inertial_t",
+           "inertial_to_body_t", "up_velocity", "quaternion_rate"]
 
 
 @njit(cache=True)
@@ -27,6 +28,34 @@ def dcm_bi(q, out):
     out[2, 0] = 2.0 * (q1 * q3 + q0 * q2)
     out[2, 1] = 2.0 * (q2 * q3 - q0 * q1)
     out[2, 2] = 1.0 - 2.0 * (q1 * q1 + q2 * q2)
+
+
+@njit(cache=True, inline="always")
+def dcm_bi_tuple(q0, q1, q2, q3):
+    """C_BI(q_IB) of eq. (6) as a row-major 9-tuple (the entries of :func:`dcm_bi`, kept in registers).
+
+    ``c[3 * r + k]`` is row r, column k; pass the tuple to
+    :func:`body_to_inertial_t` and :func:`inertial_to_body_t`.
+    """
+    return (1.0 - 2.0 * (q2 * q2 + q3 * q3), 2.0 * (q1 * q2 + q0 * q3), 2.0 * (q1 * q3 - q0 * q2),
+            2.0 * (q1 * q2 - q0 * q3), 1.0 - 2.0 * (q1 * q1 + q3 * q3), 2.0 * (q2 * q3 + q0 * q1),
+            2.0 * (q1 * q3 + q0 * q2), 2.0 * (q2 * q3 - q0 * q1), 1.0 - 2.0 * (q1 * q1 + q2 * q2))
+
+
+@njit(cache=True, inline="always")
+def body_to_inertial_t(c, bx, by, bz):
+    """:func:`body_to_inertial` with ``c`` the 9-tuple of :func:`dcm_bi_tuple`."""
+    return (c[0] * bx + c[3] * by + c[6] * bz,
+            c[1] * bx + c[4] * by + c[7] * bz,
+            c[2] * bx + c[5] * by + c[8] * bz)
+
+
+@njit(cache=True, inline="always")
+def inertial_to_body_t(c, ix, iy, iz):
+    """:func:`inertial_to_body` with ``c`` the 9-tuple of :func:`dcm_bi_tuple`."""
+    return (c[0] * ix + c[1] * iy + c[2] * iz,
+            c[3] * ix + c[4] * iy + c[5] * iz,
+            c[6] * ix + c[7] * iy + c[8] * iz)
 
 
 @njit(cache=True, inline="always")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from numba import njit
 
-__all__ = ["interp1", "interp2", "bracket", "uniform_bracket"]
+__all__ = ["interp1", "interp2", "bracket", "bracket_near", "grid_bracket", "lerp1", "lerp2", "uniform_bracket"]
 
 
 @njit(cache=True, inline="always")
@@ -23,6 +23,47 @@ def bracket(grid, x):
         else:
             hi = mid
     return lo, (x - grid[lo]) / (grid[lo + 1] - grid[lo])
+
+
+@njit(cache=True, inline="always")
+def bracket_near(grid, x, hint):
+    """:func:`bracket` of ``x``, trying the interval ``hint`` first (the same answer, found sooner).
+
+    Neighbouring look-ups (a fin's local Mach number next to the flight's) usually fall in the
+    same interval; the binary search runs only when they do not.
+    """
+    n = grid.shape[0]
+    if 0 <= hint < n - 1 and grid[0] < x < grid[n - 1] and grid[hint] <= x < grid[hint + 1]:
+        return hint, (x - grid[hint]) / (grid[hint + 1] - grid[hint])
+    return bracket(grid, x)
+
+
+@njit(cache=True, inline="always")
+def grid_bracket(grid, x):
+    """``(i, f, i1)`` of ``x`` on the first axis of a table: :func:`bracket`, or ``(0, 0.0, 0)`` on a one-point grid.
+
+    With :func:`lerp1` and :func:`lerp2` it gives :func:`interp1` and :func:`interp2` exactly,
+    so several tables on one grid share one search.
+    """
+    if grid.shape[0] == 1:
+        return 0, 0.0, 0
+    i, f = bracket(grid, x)
+    return i, f, i + 1
+
+
+@njit(cache=True, inline="always")
+def lerp1(values, i, f, i1):
+    """:func:`interp1` of ``values`` at the bracket ``(i, f, i1)`` of :func:`grid_bracket`."""
+    if i1 == i:
+        return values[0]
+    return values[i] + f * (values[i1] - values[i])
+
+
+@njit(cache=True, inline="always")
+def lerp2(table, i, fx, i1, j, fy):
+    """:func:`interp2` of ``table`` at the brackets ``(i, fx, i1)`` (:func:`grid_bracket`) and ``(j, fy)`` (:func:`bracket`)."""
+    return ((1.0 - fx) * (1.0 - fy) * table[i, j] + fx * (1.0 - fy) * table[i1, j]
+            + (1.0 - fx) * fy * table[i, j + 1] + fx * fy * table[i1, j + 1])
 
 
 @njit(cache=True)

@@ -34,7 +34,8 @@ from .frames import dcm_bi, quat_from_dcm_bi
 from .interpolation import interp1, interp2
 from .mass import mass_properties
 from .motion import (D_A, D_AIRSPEED, D_ALPHA, D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_MACH, D_MAX, D_MAY,
-                     D_MAZ, D_QBAR, D_RHO, D_THRUST, D_WX, D_WY, D_WZ, D_XCG, N_DIAG, derivatives, rk4_step)
+                     D_MAZ, D_QBAR, D_RHO, D_THRUST, D_WX, D_WY, D_WZ, D_XCG, N_DIAG, derivatives, new_work, rk4_step,
+                     rk4_step_work)
 from .phases import FAILURE_STALLED, check_failure, max_steps, step_end, transitions
 from .record import log_row, update_maxima
 from .tables import flight_tables
@@ -50,9 +51,9 @@ __all__ = [
 
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _advance_flight(i, t_target, x, phase, aux, ev, prm, tab, delta, act, log, log_n, log_interval, do_log,
-                    x_new, x_evt, diag0, diag_tmp):
+                    x_new, x_evt, diag0, diag_tmp, work):
     """Integrate flight ``i`` up to ``t_target`` or until it ends; returns its phase."""
     t = aux[A_T]
     t_burn = prm[L.P_T_IGNITION] + prm[L.P_BURN_TIME]
@@ -63,21 +64,23 @@ def _advance_flight(i, t_target, x, phase, aux, ev, prm, tab, delta, act, log, l
         if h <= 0.0:
             h = 0.0
         if phase == L.PRELAUNCH:
-            x_new[:] = x
+            for k in range(14):
+                x_new[k] = x[k]
             derivatives(t, x, phase, aux, prm, tab, delta, act, x_evt, diag0)
         else:
-            rk4_step(t, x, h, phase, aux, prm, tab, delta, act, x_new, diag0)
+            rk4_step_work(t, x, h, phase, aux, prm, tab, delta, act, x_new, diag0, work)
         kind, value = detect_event(phase, x, x_new, prm, aux)
         if kind != EVENT_NONE:
-            h = locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, x_new, diag_tmp)
+            h = locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, x_new, diag_tmp, work)
         lifted = False
         if phase == L.RAIL and kind == EVENT_NONE and liftoff_in_step(t, x, h, prm, aux, tab, delta, act,
                                                                        x_new, diag0, x_evt, diag_tmp):
-            h = locate_liftoff(t, x, h, prm, aux, tab, delta, act, x_new, diag_tmp, x_evt, diag_tmp)
+            h = locate_liftoff(t, x, h, prm, aux, tab, delta, act, x_new, diag_tmp, x_evt, diag_tmp, work)
             lifted = True
         t_new = t + h
         sp = update_maxima(ev, phase, diag0, x_new, t_new, aux)
-        x[:] = x_new
+        for k in range(14):
+            x[k] = x_new[k]
         t = t_new
         if lifted:
             aux[A_LIFTOFF] = t
@@ -154,6 +157,7 @@ def advance(t_target, states, phases, aux, events, params, tables, deltas, actua
     x_evt = np.empty(14)
     diag0 = np.empty(N_DIAG)
     diag_tmp = np.empty(N_DIAG)
+    work = new_work()
     do_log = log.shape[1] > 0
     for i in range(states.shape[0]):
         if aux[i, A_DONE] > 0.0:
@@ -161,7 +165,7 @@ def advance(t_target, states, phases, aux, events, params, tables, deltas, actua
         tab = flight_tables(tables, i)
         phases[i] = _advance_flight(i, t_target, states[i], phases[i], aux[i], events[i], params[i], tab, deltas[i],
                                     actuator_fm[i], log[i], log_n, log_interval, do_log, x_new, x_evt, diag0,
-                                    diag_tmp)
+                                    diag_tmp, work)
         if aux[i, A_DONE] == 0.0:
             running += 1
     return running

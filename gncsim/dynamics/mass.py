@@ -6,10 +6,10 @@ from numba import njit
 
 from . import layout as L
 
-__all__ = ["mass_properties", "mass_flow", "cg_rate"]
+__all__ = ["mass_properties", "mass_properties_tuple", "mass_flow", "cg_rate"]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _wet_fraction(m, prm):
     span = prm[L.P_M_WET] - prm[L.P_M_DRY]
     f = (m - prm[L.P_M_DRY]) / span if span > 0.0 else 0.0
@@ -42,6 +42,19 @@ def mass_properties(m, prm, inertia):
     inertia[0, 2] = inertia[2, 0] = ixz
     inertia[1, 2] = inertia[2, 1] = iyz
     return xcg
+
+
+@njit(cache=True, inline="always")
+def mass_properties_tuple(m, prm):
+    """:func:`mass_properties` as numbers: ``(x_cg, Ixx, Iyy, Izz, Ixy, Ixz, Iyz)``, eq. (17) and eq. (18)."""
+    f = _wet_fraction(m, prm)
+    return (prm[L.P_XCG_DRY] + f * (prm[L.P_XCG_WET] - prm[L.P_XCG_DRY]),
+            prm[L.P_IXX_DRY] + f * (prm[L.P_IXX_WET] - prm[L.P_IXX_DRY]),
+            prm[L.P_IYY_DRY] + f * (prm[L.P_IYY_WET] - prm[L.P_IYY_DRY]),
+            prm[L.P_IZZ_DRY] + f * (prm[L.P_IZZ_WET] - prm[L.P_IZZ_DRY]),
+            prm[L.P_IXY_DRY] + f * (prm[L.P_IXY_WET] - prm[L.P_IXY_DRY]),
+            prm[L.P_IXZ_DRY] + f * (prm[L.P_IXZ_WET] - prm[L.P_IXZ_DRY]),
+            prm[L.P_IYZ_DRY] + f * (prm[L.P_IYZ_WET] - prm[L.P_IYZ_DRY]))
 
 
 @njit(cache=True, inline="always")

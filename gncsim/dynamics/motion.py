@@ -15,12 +15,12 @@ from numba import njit
 
 from . import layout as L
 from .environment import atmosphere_at, wind_at
-from .forces import actuator_force, aero_forces, canopy, earth_rotation_accel, gravity_at, gravity_body, parachute_force, thrust_at
-from .frames import body_to_inertial, dcm_bi, inertial_to_body, quaternion_rate
-from .mass import mass_flow, mass_properties
+from .forces import actuator_force, aero_forces, canopy, earth_rotation_accel, gravity_at, parachute_force, thrust_at
+from .frames import body_to_inertial_t, dcm_bi_tuple, inertial_to_body_t, quaternion_rate
+from .mass import mass_flow, mass_properties_tuple
 
 __all__ = [
-    "derivatives", "rk4_step", "N_DIAG", "D_MACH", "D_ALPHA", "D_QBAR", "D_THRUST", "D_FAX", "D_FAY", "D_FAZ",
+    "derivatives", "rk4_step", "rk4_step_work", "new_work", "N_WORK_ROWS", "N_DIAG", "D_MACH", "D_ALPHA", "D_QBAR", "D_THRUST", "D_FAX", "D_FAY", "D_FAZ",
     "D_MAX", "D_MAY", "D_MAZ", "D_AX", "D_AY", "D_AZ", "D_AIRSPEED", "D_WX", "D_WY", "D_WZ", "D_RHO", "D_A",
     "D_XCG", "D_RAIL_ACCEL",
 ]
@@ -32,22 +32,23 @@ N_DIAG = 21
  D_WX, D_WY, D_WZ, D_RHO, D_A, D_XCG, D_RAIL_ACCEL) = range(N_DIAG)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _solve3(a, b0, b1, b2):
-    """Solve the 3×3 system a·x = b by Cramer's rule."""
-    det = (a[0, 0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
-           - a[0, 1] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
-           + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]))
+    """Solve the 3×3 system a·x = b by Cramer's rule; ``a`` row-major as a 9-tuple."""
+    a00, a01, a02, a10, a11, a12, a20, a21, a22 = a
+    det = (a00 * (a11 * a22 - a12 * a21)
+           - a01 * (a10 * a22 - a12 * a20)
+           + a02 * (a10 * a21 - a11 * a20))
     inv = 1.0 / det
-    x0 = inv * (b0 * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
-                - a[0, 1] * (b1 * a[2, 2] - a[1, 2] * b2)
-                + a[0, 2] * (b1 * a[2, 1] - a[1, 1] * b2))
-    x1 = inv * (a[0, 0] * (b1 * a[2, 2] - a[1, 2] * b2)
-                - b0 * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
-                + a[0, 2] * (a[1, 0] * b2 - b1 * a[2, 0]))
-    x2 = inv * (a[0, 0] * (a[1, 1] * b2 - b1 * a[2, 1])
-                - a[0, 1] * (a[1, 0] * b2 - b1 * a[2, 0])
-                + b0 * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]))
+    x0 = inv * (b0 * (a11 * a22 - a12 * a21)
+                - a01 * (b1 * a22 - a12 * b2)
+                + a02 * (b1 * a21 - a11 * b2))
+    x1 = inv * (a00 * (b1 * a22 - a12 * b2)
+                - b0 * (a10 * a22 - a12 * a20)
+                + a02 * (a10 * b2 - b1 * a20))
+    x2 = inv * (a00 * (a11 * b2 - b1 * a21)
+                - a01 * (a10 * b2 - b1 * a20)
+                + b0 * (a10 * a21 - a11 * a20))
     return x0, x1, x2
 
 
@@ -83,7 +84,7 @@ def _descent(t, x, m, g, rho, a_snd, wx, wy, wz, prm, aux, dx, diag):
     diag[D_FAX], diag[D_FAY], diag[D_FAZ] = m * dx[3], m * dx[4], m * (dx[5] + g)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
     """State derivative, eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5) with the forces of eq. (14) and moments of eq. (15).
 
@@ -135,14 +136,13 @@ def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
         _descent(t, x, m, g, rho, a_snd, wx, wy, wz, prm, aux, dx, diag)
         return
 
-    c = np.empty((3, 3))
-    dcm_bi(x[6:10], c)
-    inertia = np.empty((3, 3))
-    xcg = mass_properties(m, prm, inertia)
+    c = dcm_bi_tuple(x[6], x[7], x[8], x[9])
+    xcg, ixx, iyy, izz, ixy, ixz, iyz = mass_properties_tuple(m, prm)
+    inertia = (ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
     diag[D_XCG] = xcg
 
     # ---------------------------------------------------------- air-relative velocity in the body frame
-    bwx, bwy, bwz = inertial_to_body(c, wx, wy, wz)
+    bwx, bwy, bwz = inertial_to_body_t(c, wx, wy, wz)
     u = x[3] - bwx
     v = x[4] - bwy
     w = x[5] - bwz
@@ -162,7 +162,7 @@ def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
                                                 mach, qbar, rho, a_snd, xcg, x[10], x[11], x[12], thrust > 0.0)
     diag[D_FAX], diag[D_FAY], diag[D_FAZ] = fax, fay, faz
     diag[D_MAX], diag[D_MAY], diag[D_MAZ] = max_, may, maz
-    gx, gy, gz = gravity_body(c, m, g)
+    gx, gy, gz = c[2] * (-m * g), c[5] * (-m * g), c[8] * (-m * g)  # weight C_BI·(0, 0, −m g)
     dfx, dfy, dfz, dmx, dmy, dmz = actuator_force(act)
     fx = fax + thrust + gx + dfx
     fy = fay + gy + dfy
@@ -174,9 +174,9 @@ def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
     dx[13] = mass_flow(thrust, prm)  # eq. (1)
 
     # Coriolis and centrifugal terms of the rotating Earth (zeros without earth_rotation), body frame
-    vix, viy, viz = body_to_inertial(c, x[3], x[4], x[5])
+    vix, viy, viz = body_to_inertial_t(c, x[3], x[4], x[5])
     eix, eiy, eiz = earth_rotation_accel(prm, x[0], x[1], x[2], vix, viy, viz)
-    ebx, eby, ebz = inertial_to_body(c, eix, eiy, eiz)
+    ebx, eby, ebz = inertial_to_body_t(c, eix, eiy, eiz)
     if phase == L.RAIL:
         # attitude held to the rail, body-x force only
         ax = fx / m + ebx
@@ -195,38 +195,39 @@ def derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag):
         dx[4] = fy / m - (wbz * vx - wbx * vz) + eby
         dx[5] = fz / m - (wbx * vy - wby * vx) + ebz
         # eq. (5)
-        iw0 = inertia[0, 0] * wbx + inertia[0, 1] * wby + inertia[0, 2] * wbz
-        iw1 = inertia[1, 0] * wbx + inertia[1, 1] * wby + inertia[1, 2] * wbz
-        iw2 = inertia[2, 0] * wbx + inertia[2, 1] * wby + inertia[2, 2] * wbz
+        iw0 = inertia[0] * wbx + inertia[1] * wby + inertia[2] * wbz
+        iw1 = inertia[3] * wbx + inertia[4] * wby + inertia[5] * wbz
+        iw2 = inertia[6] * wbx + inertia[7] * wby + inertia[8] * wbz
         dx[10], dx[11], dx[12] = _solve3(inertia, mx - (wby * iw2 - wbz * iw1), my - (wbz * iw0 - wbx * iw2),
                                          mz - (wbx * iw1 - wby * iw0))
         # eq. (4) with Ω(ω) of eq. (7)
         # the attitude is to the ENU frame, which turns with the Earth at Ω: the rate relative to it is ω − C_BI Ω
-        obx, oby, obz = inertial_to_body(c, prm[L.P_EARTH_RATE_E], prm[L.P_EARTH_RATE_N], prm[L.P_EARTH_RATE_U])
+        obx, oby, obz = inertial_to_body_t(c, prm[L.P_EARTH_RATE_E], prm[L.P_EARTH_RATE_N], prm[L.P_EARTH_RATE_U])
         dx[6], dx[7], dx[8], dx[9] = quaternion_rate(x[6], x[7], x[8], x[9], wbx - obx, wby - oby, wbz - obz)
     # eq. (2): position rate is the body velocity rotated to the inertial frame (C_BI transposed)
-    dx[0], dx[1], dx[2] = body_to_inertial(c, vx, vy, vz)
+    dx[0], dx[1], dx[2] = body_to_inertial_t(c, vx, vy, vz)
     # inertial acceleration a_I = C_BI^T F_B / m
     if phase == L.RAIL:
         bx, by, bz = dx[3], 0.0, 0.0
     else:
         bx, by, bz = fx / m + ebx, fy / m + eby, fz / m + ebz
-    diag[D_AX], diag[D_AY], diag[D_AZ] = body_to_inertial(c, bx, by, bz)
+    diag[D_AX], diag[D_AY], diag[D_AZ] = body_to_inertial_t(c, bx, by, bz)
 
 
-@njit(cache=True)
-def rk4_step(t, x, h, phase, aux, prm, tab, delta, act, out, diag0):
-    """One classical fourth-order Runge–Kutta step of size ``h`` of eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5); renormalises the quaternion.
+#: Rows of the scratch array of :func:`rk4_step_work`: k1 to k4, the stage state and the stage diagnostics.
+N_WORK_ROWS = 6
 
-    ``diag0`` receives the diagnostics at the start of the step.
-    """
+
+@njit(cache=True, _nrt=False)
+def rk4_step_work(t, x, h, phase, aux, prm, tab, delta, act, out, diag0, work):
+    """:func:`rk4_step` with its scratch in ``work`` (``(N_WORK_ROWS, max(14, N_DIAG))``, reused between steps)."""
     n = x.shape[0]
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    dg = np.empty(N_DIAG)
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    tmp = work[4]
+    dg = work[5]
     derivatives(t, x, phase, aux, prm, tab, delta, act, k1, diag0)
     for k in range(n):
         tmp[k] = x[k] + 0.5 * h * k1[k]
@@ -243,3 +244,18 @@ def rk4_step(t, x, h, phase, aux, prm, tab, delta, act, out, diag0):
     if qn > 0.0:
         for k in range(6, 10):
             out[k] /= qn
+
+
+@njit(cache=True)
+def new_work():
+    """Scratch array for :func:`rk4_step_work`."""
+    return np.empty((N_WORK_ROWS, max(14, N_DIAG)))
+
+
+@njit(cache=True)
+def rk4_step(t, x, h, phase, aux, prm, tab, delta, act, out, diag0):
+    """One classical fourth-order Runge–Kutta step of size ``h`` of eq. (1), eq. (2), eq. (3), eq. (4) and eq. (5); renormalises the quaternion.
+
+    ``diag0`` receives the diagnostics at the start of the step.
+    """
+    rk4_step_work(t, x, h, phase, aux, prm, tab, delta, act, out, diag0, new_work())

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from . import layout as L
@@ -20,7 +19,7 @@ from .bookkeeping import (A_AFTER_T, A_APOGEE, A_CDA, A_CDA0, A_FILL_T, A_NEXT_C
 from .environment import wind_at
 from .events import EVENT_ALTITUDE, EVENT_APOGEE, EVENT_LANDING, EVENT_RAIL
 from .forces import canopy, next_thrust_breakpoint
-from .frames import body_to_inertial, dcm_bi
+from .frames import body_to_inertial_t, dcm_bi_tuple
 from .motion import D_ALPHA, D_AIRSPEED
 
 __all__ = ["step_end", "arm_next_chute", "check_failure", "transitions", "FAILURE_STALLED", "max_steps"]
@@ -153,9 +152,8 @@ def _open_chute(t, x, phase, prm, aux, ev, tab):
     aux[A_PEND_IDX] = -1.0
     if phase != L.DESCENT:
         # body frame = inertial frame from here on (eq. (16))
-        c = np.empty((3, 3))
-        dcm_bi(x[6:10], c)
-        x[3], x[4], x[5] = body_to_inertial(c, x[3], x[4], x[5])
+        c = dcm_bi_tuple(x[6], x[7], x[8], x[9])
+        x[3], x[4], x[5] = body_to_inertial_t(c, x[3], x[4], x[5])
         x[6], x[7], x[8], x[9] = 1.0, 0.0, 0.0, 0.0
         x[10] = x[11] = x[12] = 0.0
         phase = L.DESCENT
@@ -223,9 +221,8 @@ def transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev, tab):
         ev[L.E_LANDING_X] = x[0]
         ev[L.E_LANDING_Y] = x[1]
         ev[L.E_LANDING_SPEED] = sp
-        c = np.empty((3, 3))
-        dcm_bi(x[6:10], c)
-        ev[L.E_LANDING_VZ] = body_to_inertial(c, x[3], x[4], x[5])[2]
+        c = dcm_bi_tuple(x[6], x[7], x[8], x[9])
+        ev[L.E_LANDING_VZ] = body_to_inertial_t(c, x[3], x[4], x[5])[2]
         phase = L.LANDED
     if phase != L.LANDED and phase != L.FAILED and t >= prm[L.P_T_MAX] - 1e-12:
         phase = L.FAILED

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from . import layout as L
 from .bookkeeping import A_OPEN_IDX
-from .frames import body_to_inertial, dcm_bi
+from .frames import body_to_inertial_t, dcm_bi_tuple
 from .motion import (D_A, D_AIRSPEED, D_ALPHA, D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_MACH, D_MAX, D_MAY, D_MAZ,
                      D_QBAR, D_RHO, D_THRUST, D_WX, D_WY, D_WZ, D_XCG)
 
@@ -48,7 +47,7 @@ def update_maxima(ev, phase, diag0, x_new, t_new, aux):
     return sp
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def log_row(log, n, t, x, phase, prm, diag, three_dof):
     """Write row ``n`` of one flight's ``log`` (layout ``LOG_COLUMNS``); returns the rows used.
 
@@ -64,9 +63,8 @@ def log_row(log, n, t, x, phase, prm, diag, three_dof):
     r[L.L_PHASE] = phase
     r[L.L_X_EAST_M], r[L.L_Y_NORTH_M], r[L.L_Z_ASL_M] = x[0], x[1], x[2]
     r[L.L_ALTITUDE_AGL_M] = x[2] - prm[L.P_Z_GROUND]
-    c = np.empty((3, 3))
-    dcm_bi(x[6:10], c)
-    vx, vy, vz = body_to_inertial(c, x[3], x[4], x[5])
+    c = dcm_bi_tuple(x[6], x[7], x[8], x[9])
+    vx, vy, vz = body_to_inertial_t(c, x[3], x[4], x[5])
     r[L.L_VX_EAST_MPS], r[L.L_VY_NORTH_MPS], r[L.L_VZ_UP_MPS] = vx, vy, vz
     r[L.L_U_BODY_MPS], r[L.L_V_BODY_MPS], r[L.L_W_BODY_MPS] = x[3], x[4], x[5]
     r[L.L_Q0], r[L.L_Q1], r[L.L_Q2], r[L.L_Q3] = x[6], x[7], x[8], x[9]

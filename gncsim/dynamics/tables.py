@@ -33,8 +33,10 @@ Per-flight bundles
 
 from __future__ import annotations
 
+import math
 from collections import namedtuple
 
+import numpy as np
 from numba import njit
 
 __all__ = [
@@ -49,8 +51,8 @@ AeroStack = namedtuple("AeroStack", "mach alpha body_cn body_xcp fin_cn fin_xcp 
 AeroSet = namedtuple("AeroSet", "mach alpha body_cn body_xcp fin_cn fin_xcp fin_rcp ca_off ca_on body_cmq")
 #: ``fin_set int64 (nF,)``, ``theta (nF,)`` roll position, rad; ``cant (N, nF)``, rad.
 FinLayout = namedtuple("FinLayout", "fin_set theta cant")
-#: The fins of one flight: ``cant (nF,)``.
-FlightFins = namedtuple("FlightFins", "fin_set theta cant")
+#: The fins of one flight: ``cant (nF,)``; ``cos_theta``, ``sin_theta (nF,)`` of the roll positions.
+FlightFins = namedtuple("FlightFins", "fin_set theta cant cos_theta sin_theta")
 #: ``time (nT,)``, s, and ``thrust (nT,)``, N, of the unscaled curve.
 MotorCurve = namedtuple("MotorCurve", "time thrust")
 #: ``grid (2,) = (z0, dz)``, m ASL; ``values (nz, 6)``: pressure, temperature, density,
@@ -73,6 +75,12 @@ def flight_tables(tables, i):
     aero = AeroSet(a.mach, a.alpha, a.body_cn[g], a.body_xcp[g], a.fin_cn[g], a.fin_xcp[g], a.fin_rcp[g],
                    a.ca_off[g], a.ca_on[g], a.body_cmq[g])
     f = tables.fins
-    fins = FlightFins(f.fin_set, f.theta, f.cant[i])
+    nf = f.theta.shape[0]
+    cos_theta = np.empty(nf)
+    sin_theta = np.empty(nf)
+    for j in range(nf):
+        cos_theta[j] = math.cos(f.theta[j])
+        sin_theta[j] = math.sin(f.theta[j])
+    fins = FlightFins(f.fin_set, f.theta, f.cant[i], cos_theta, sin_theta)
     tu = tables.turbulence
     return FlightTables(aero, fins, tables.motor, tables.atmosphere, tu.grid, tu.samples[i])
