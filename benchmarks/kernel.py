@@ -17,7 +17,12 @@ from a real Calisto flight at a time inside each phase. The benchmark changes no
 it prints the apogee and landing point of the default flight and their change against the
 same flight flown by :func:`gncsim.flight.simulation.simulate` (zero unless something is wrong).
 
-Run: ``python benchmarks/kernel.py [--repeat N] [--batch N]``.
+With ``--baseline DIR`` (a checkout of another commit, e.g. ``git worktree add /tmp/base 9f2793b``)
+every figure is measured in fresh processes for both trees, alternated ``--rounds`` times, and
+printed before/after with the ratio; the summary values of the default flight (apogee, landing
+point, event times) must agree to 1e-6 relative, or the benchmark fails.
+
+Run: ``python benchmarks/kernel.py [--repeat N] [--batch N] [--baseline DIR [--rounds N]]``.
 """
 
 from __future__ import annotations
@@ -62,6 +67,69 @@ def median_time(fn, repeat: int) -> float:
         fn()
         times.append(time.process_time() - t0)
     return statistics.median(times)
+
+
+def make_loops():
+    """Compiled loops that call each kernel piece ``n`` times (compiled on first use)."""
+    from gncsim.dynamics import kernel as K
+    from gncsim.dynamics.events import detect_event, locate
+    from gncsim.dynamics.record import log_row, update_maxima
+
+    @njit
+    def derivatives_loop(n, t, x, phase, aux, prm, tab, delta, act, dx, diag):
+        s = 0.0
+        for _ in range(n):
+            K.derivatives(t, x, phase, aux, prm, tab, delta, act, dx, diag)
+            s += dx[3]
+        return s
+
+    @njit
+    def rk4_loop(n, t, x, h, phase, aux, prm, tab, delta, act, out, diag):
+        s = 0.0
+        for _ in range(n):
+            K.rk4_step(t, x, h, phase, aux, prm, tab, delta, act, out, diag)
+            s += out[0]
+        return s
+
+    @njit
+    def detect_loop(n, phase, x, x_new, prm, aux):
+        s = 0
+        for _ in range(n):
+            kind, value = detect_event(phase, x, x_new, prm, aux)
+            s += kind
+        return s
+
+    if len(inspect.signature(locate.py_func).parameters) == 14:  # the RK4 scratch is an argument
+        @njit
+        def locate_loop(n, kind, value, t, x, h, phase, prm, aux, tab, delta, act, out, diag):
+            s = 0.0
+            work = np.empty((6, 21))
+            for _ in range(n):
+                s += locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, out, diag, work)
+            return s
+    else:
+        @njit
+        def locate_loop(n, kind, value, t, x, h, phase, prm, aux, tab, delta, act, out, diag):
+            s = 0.0
+            for _ in range(n):
+                s += locate(kind, value, t, x, h, phase, prm, aux, tab, delta, act, out, diag)
+            return s
+
+    @njit
+    def log_loop(n, log, t, x, phase, prm, diag, three_dof):
+        s = 0
+        for _ in range(n):
+            s += log_row(log, 0, t, x, phase, prm, diag, three_dof)
+        return s
+
+    @njit
+    def maxima_loop(n, ev, phase, diag, x_new, t_new, aux):
+        s = 0.0
+        for _ in range(n):
+            s += update_maxima(ev, phase, diag, x_new, t_new, aux)
+        return s
+
+    return derivatives_loop, rk4_loop, detect_loop, locate_loop, log_loop, maxima_loop
 
 
 def per_call(loop, args, n: int, repeat: int) -> float:
