@@ -24,7 +24,7 @@ from numba import njit
 from ..dynamics import layout as L
 from ..dynamics.environment import atmosphere_at, wind_at
 from ..dynamics.forces import fin_aero, gravity_at
-from ..dynamics.interpolation import interp1
+from ..dynamics.interpolation import grid_bracket, interp1
 from ..dynamics.kernel import advance
 from ..dynamics.frames import body_to_inertial, dcm_bi, inertial_to_body
 from ..dynamics.mass import cg_rate, mass_properties
@@ -150,15 +150,17 @@ def _panel_loads(prm, tab, delta, u, v, w, p, q, r, xcg, mach, rho, a_snd, norma
     fins, aero = tab.fins, tab.aero
     zero = np.zeros(1)
     kcm = prm[L.P_K_CM]
+    mi, mf, mi1 = grid_bracket(aero.mach, mach)
     for j in range(fins.theta.shape[0]):
         s = fins.fin_set[j]
-        panel = (fins.fin_set[j:j + 1], fins.theta[j:j + 1], fins.cant[j:j + 1])
-        fy, fz, mx, my, mz = fin_aero(prm, aero.mach, aero.alpha, panel[0], panel[1], panel[2], aero.fin_cn,
-                                      aero.fin_xcp, aero.fin_rcp, delta[j:j + 1], u, v, w, p, q, r, xcg, mach, rho,
-                                      a_snd, 0.0, 0.0, 0.0, 0.0, 0.0)
-        fy0, fz0, mx0, my0, mz0 = fin_aero(prm, aero.mach, aero.alpha, panel[0], panel[1], panel[2], aero.fin_cn,
-                                           aero.fin_xcp, aero.fin_rcp, zero, u, v, w, p, q, r, xcg, mach, rho,
-                                           a_snd, 0.0, 0.0, 0.0, 0.0, 0.0)
+        fin_set, cos_t, sin_t, cant = (fins.fin_set[j:j + 1], fins.cos_theta[j:j + 1], fins.sin_theta[j:j + 1],
+                                       fins.cant[j:j + 1])
+        fy, fz, mx, my, mz = fin_aero(prm, aero.mach, mi, mf, mi1, aero.alpha, fin_set, cos_t, sin_t, cant,
+                                      aero.fin_cn, aero.fin_xcp, aero.fin_rcp, delta[j:j + 1], u, v, w, p, q, r,
+                                      xcg, rho, a_snd, 0.0, 0.0, 0.0, 0.0, 0.0)
+        fy0, fz0, mx0, my0, mz0 = fin_aero(prm, aero.mach, mi, mf, mi1, aero.alpha, fin_set, cos_t, sin_t, cant,
+                                           aero.fin_cn, aero.fin_xcp, aero.fin_rcp, zero, u, v, w, p, q, r,
+                                           xcg, rho, a_snd, 0.0, 0.0, 0.0, 0.0, 0.0)
         normal[j] = -math.sin(fins.theta[j]) * fy + math.cos(fins.theta[j]) * fz
         station[j] = interp1(aero.mach, aero.fin_xcp[s], mach)
         control[j, 0] = 0.0
