@@ -35,7 +35,7 @@ def test_names_must_be_identifiers(bad):
 
 
 def test_unknown_name_lists_the_choices():
-    with pytest.raises(RegistryError, match=r"unknown navigation type 'ekf9': choose one of truth, or give a Python path"):
+    with pytest.raises(RegistryError, match=r"unknown navigation type 'ekf9': choose one of truth, ekf, or give a Python path"):
         NAVIGATION.get("ekf9")
 
 
