@@ -22,3 +22,6 @@ dispersions:
     gps_horizontal_accuracy: {uniform: [1.5, 5.0]}   # m
     gps_output_probability: {uniform: [0.7, 1.0]}
     barometer_noise: {uniform: [1.0, 5.0]}       # Pa
+# Not yet in this set: the IMU's noise (accelerometer_noise_scale, gyro_noise_scale; the EKF's process noise
+# does not take one value per flight yet) and the actuator fields (actuator_max_deflection, ...: refused
+# until the fin servos take one value per flight).
