@@ -55,8 +55,8 @@ from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, M
 from ..sensors.barometer import _EXPONENT, _LAPSE, _P0, _T0, pressure_altitude
 from ..sensors.base import ERROR_STATE, N_ERROR_STATE, dcm_bi_batch
 from .alignment import AlignmentSolution
-from .kernels import (MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, baro_residual, propagate, update,
-                      write_estimate)
+from .kernels import (MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, baro_update, gps_update, propagate,
+                      update, write_estimate)
 
 __all__ = ["ErrorStateEkf", "EkfState", "MassProfile", "EARTH_RADIUS"]
 
@@ -248,8 +248,7 @@ class ErrorStateEkf(Block):
         self._any_falling = False
         self._lever_buf = np.zeros((n, 3))
         self._lever_buf[:, 1], self._lever_buf[:, 2] = self.imu.offset
-        self._gps_h = None
-        self._baro_h = None
+        self._gps_r = None
         self._last_fix_t = -math.inf
         self._last_baro_t = -math.inf
         self._last_mag_t = -math.inf
@@ -345,59 +344,43 @@ class ErrorStateEkf(Block):
 
     def _gps_update(self, fix: GpsFix, gyro: np.ndarray, xcg: float) -> None:
         gps = self.gps
-        n = self.n
-        if self._gps_h is None:
-            self._gps_h = np.ascontiguousarray(np.broadcast_to(gps.observation_matrix(), (n, 6, 15)))
-            self._gps_r = np.ascontiguousarray(np.broadcast_to(gps.measurement_covariance(), (n, 6, 6)))
-        h = self._gps_h.copy()
-        p_hat = self.x[:, 0:3].copy()
-        v_hat = self.x[:, 3:6].copy()
+        if self._gps_r is None:
+            self._gps_r = np.ascontiguousarray(np.broadcast_to(gps.measurement_covariance(), (self.n, 6, 6)), dtype=float)
+            self._gps_antenna = np.zeros(3)
+            if gps.station is not None:
+                self._gps_antenna[1:] = gps.offset[0], gps.offset[1]
         if gps.station is not None:
-            inertial = self.mode == MODE_INERTIAL
-            c_ib = np.transpose(dcm_bi_batch(self.x[:, X_Q:X_Q + 4]), (0, 2, 1))
-            ra = np.array([xcg - gps.station, gps.offset[0], gps.offset[1]])
-            w = gyro - self.x[:, X_BG:X_BG + 3]
-            rx = np.array([[0.0, -ra[2], ra[1]], [ra[2], 0.0, -ra[0]], [-ra[1], ra[0], 0.0]])
-            w_cross_r = w @ rx                                    # ω × r = −[r×] ω, as rows ωᵀ [r×]
-            p_hat[inertial] += (c_ib @ ra)[inertial]
-            v_hat[inertial] += (c_ib @ w_cross_r[:, :, None])[inertial, :, 0]
-            h[inertial, 0:3, 6:9] = -(c_ib @ rx)[inertial]
-        lat = gps.latency_s
-        if lat > 0.0:
-            a = self._accel
-            p_hat += -v_hat * lat + 0.5 * a * lat * lat
-            v_hat += -a * lat
-            h[:, 0:3, 3:6] -= np.eye(3) * lat
-        resid = np.concatenate([fix.position_enu - p_hat, fix.velocity_enu - v_hat], axis=1)
-        use = np.asarray(fix.valid, dtype=bool) & np.isfinite(resid).all(axis=1)
-        resid[~use] = 0.0
-        self.innovations["gps"].append((fix.t, update(self.x, self.P, resid, h, self._gps_r, use)))
+            self._gps_antenna[0] = xcg - gps.station
+        nis = np.empty(self.n)
+        gps_update(self.x, self.P, self.mode, np.ascontiguousarray(fix.position_enu, dtype=float),
+                   np.ascontiguousarray(fix.velocity_enu, dtype=float),
+                   np.ascontiguousarray(np.broadcast_to(fix.valid, (self.n,)), dtype=np.bool_), gyro,
+                   self._gps_antenna, gps.station is not None, float(gps.latency_s), self._accel, self._gps_r, nis)
+        self.innovations["gps"].append((fix.t, nis))
 
     def _baro_update(self, baro: BarometerSample) -> None:
         b = self.barometer
         n = self.n
-        if self._baro_h is None:
+        if self._baro_lagged is None:
             # the sensor's discrete first-order lag, y ← βy + (1 − β)x with β = e^(−Δt/T) at every sample, run on
             # the predicted height; against the current state it is a delay τ = Δt β/(1 − β) of the height
             self._beta = math.exp(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
             self._lag = b.period * self._beta / (1.0 - self._beta)
-            self._baro_h = np.ascontiguousarray(np.broadcast_to(b.observation_matrix(), (n, 1, 15)))
             self._pad_altitude = np.ascontiguousarray(pressure_altitude(self.pad_pressure), dtype=float)
             self._geo_z0 = np.ascontiguousarray(EARTH_RADIUS * self._z0 / (EARTH_RADIUS + self._z0))
-        first = self._baro_lagged is None
-        if first:
+            # the noise and the quantisation of the pressure, Pa² (R = (dh/dp)² of it)
+            self._baro_var = np.ascontiguousarray(np.broadcast_to(
+                np.asarray(b.noise_pa) ** 2 + np.asarray(b.resolution_pa) ** 2 / 12.0, (n,)), dtype=float)
             self._baro_lagged = np.zeros(n)
-            self._baro_resid = np.zeros((n, 1))
-        h = self._baro_h.copy()
+            first = True
+        else:
+            first = False
+        nis = np.empty(n)
         # height above the pad from pressure, zeroed on the pad's average (a constant bias cancels)
-        baro_residual(self.x, self._baro_lagged, first, self._beta, self._lag, EARTH_RADIUS, self._pad_altitude,
-                      self._geo_z0, np.ascontiguousarray(baro.pressure, dtype=float), _T0 / _LAPSE, _P0, _EXPONENT,
-                      h, self._baro_resid)
-        resid = self._baro_resid.copy()
-        r = b.measurement_covariance(baro.pressure)
-        use = np.isfinite(resid[:, 0])
-        resid[~use] = 0.0
-        self.innovations["baro"].append((baro.t, update(self.x, self.P, resid, h, r, use)))
+        baro_update(self.x, self.P, self._baro_lagged, first, self._beta, self._lag, EARTH_RADIUS, self._pad_altitude,
+                    self._geo_z0, np.ascontiguousarray(baro.pressure, dtype=float), self._baro_var, _T0 / _LAPSE, _P0,
+                    _EXPONENT, nis)
+        self.innovations["baro"].append((baro.t, nis))
 
     def _mag_update(self, mag: MagnetometerSample) -> None:
         m = self.magnetometer

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["propagate", "update", "write_estimate", "baro_residual", "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
+__all__ = ["propagate", "update", "gps_update", "baro_update", "write_estimate" "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
 
 X_P, X_V, X_Q, X_BG, X_BA = 0, 3, 6, 10, 13
 N_NOMINAL = 16
@@ -254,29 +254,11 @@ def update(x, p, residual, h, r, use):
     ndarray (N,)
         The normalised innovation squared νᵀ S⁻¹ ν of every flight (NaN where not used).
     """
-    n, m = residual.shape
+    n = residual.shape[0]
     nis = np.full(n, np.nan)
     for i in range(n):
-        if not use[i]:
-            continue
-        pi = p[i]
-        hi = h[i]
-        ph = pi @ hi.T                      # (15, m)
-        s = hi @ ph + r[i]
-        s_inv = np.linalg.inv(s)
-        k = ph @ s_inv                      # (15, m)
-        nu = residual[i]
-        nis[i] = nu @ s_inv @ nu
-        dx = k @ nu
-        ikh = np.eye(15) - k @ hi
-        pn = ikh @ pi @ ikh.T + k @ r[i] @ k.T
-        pi[:, :] = 0.5 * (pn + pn.T)
-        xi = x[i]
-        for a in range(6):
-            xi[a] += dx[a]
-        _rotate_quat(xi, X_Q, dx[6], dx[7], dx[8])
-        for a in range(6):
-            xi[X_BG + a] += dx[9 + a]
+        if use[i]:
+            nis[i] = _update_one(x[i], p[i], residual[i], h[i], r[i])
     return nis
 
 
@@ -296,20 +278,127 @@ def write_estimate(x, gyro, out):
 
 
 @njit(cache=True)
-def baro_residual(x, lagged, first, beta, lag, earth_radius, pad_altitude, geo_z0, pressure, t0_over_lapse, p0,
-                  exponent, h, resid):
-    """The barometer's innovation of every filter (:meth:`ErrorStateEkf._baro_update`), in place.
+def _update_one(xi, pi, nu, hi, ri):
+    """The Joseph-form update of one filter (``xi`` (16,), ``pi`` (15, 15) in place); returns its NIS."""
+    ph = pi @ hi.T                      # (15, m)
+    s = hi @ ph + ri
+    s_inv = np.linalg.inv(s)
+    k = ph @ s_inv                      # (15, m)
+    nis = nu @ s_inv @ nu
+    dx = k @ nu
+    ikh = np.eye(15) - k @ hi
+    pn = ikh @ pi @ ikh.T + k @ ri @ k.T
+    pi[:, :] = 0.5 * (pn + pn.T)
+    for a in range(6):
+        xi[a] += dx[a]
+    _rotate_quat(xi, X_Q, dx[6], dx[7], dx[8])
+    for a in range(6):
+        xi[X_BG + a] += dx[9 + a]
+    return nis
+
+
+@njit(cache=True)
+def gps_update(x, p, mode, position, velocity, valid, gyro, antenna, has_antenna, latency, accel, r, nis):
+    """The GPS update of every filter (:meth:`ErrorStateEkf._gps_update`; equations in its module), in place.
+
+    Parameters
+    ----------
+    x, p, mode
+        Nominal states (N, 16), covariances (N, 15, 15) and modes (N,).
+    position, velocity : (N, 3)
+        The fixes, ENU, m and m/s.
+    valid : (N,) bool
+        Fixes delivered.
+    gyro : (N, 3)
+        Calibrated angular rate of the current IMU sample, rad/s.
+    antenna : (3,)
+        The antenna from the CG, body frame, m (used where ``has_antenna`` and in strapdown mode).
+    latency : float
+        Age of the fix, s.
+    accel : (N, 3)
+        The estimated acceleration of the CG, ENU, m/s².
+    r : (N, 6, 6)
+        Measurement covariances.
+    nis : (N,)
+        Written: the normalised innovation squared (NaN where not used).
+    """
+    n = x.shape[0]
+    h = np.zeros((6, 15))
+    nu = np.empty(6)
+    c = np.empty((3, 3))
+    r0, r1, r2 = antenna[0], antenna[1], antenna[2]
+    for i in range(n):
+        xi = x[i]
+        for a in range(6):
+            for b in range(15):
+                h[a, b] = 0.0
+            h[a, a] = 1.0
+        px, py, pz = xi[0], xi[1], xi[2]
+        vx, vy, vz = xi[3], xi[4], xi[5]
+        if has_antenna and mode[i] == MODE_INERTIAL:
+            _dcm_ib(xi[X_Q], xi[X_Q + 1], xi[X_Q + 2], xi[X_Q + 3], c)
+            wx, wy, wz = gyro[i, 0] - xi[X_BG], gyro[i, 1] - xi[X_BG + 1], gyro[i, 2] - xi[X_BG + 2]
+            # ω × r
+            ux, uy, uz = wy * r2 - wz * r1, wz * r0 - wx * r2, wx * r1 - wy * r0
+            px += c[0, 0] * r0 + c[0, 1] * r1 + c[0, 2] * r2
+            py += c[1, 0] * r0 + c[1, 1] * r1 + c[1, 2] * r2
+            pz += c[2, 0] * r0 + c[2, 1] * r1 + c[2, 2] * r2
+            vx += c[0, 0] * ux + c[0, 1] * uy + c[0, 2] * uz
+            vy += c[1, 0] * ux + c[1, 1] * uy + c[1, 2] * uz
+            vz += c[2, 0] * ux + c[2, 1] * uy + c[2, 2] * uz
+            # −C_IB [r×], [r×] = [[0, −r2, r1], [r2, 0, −r0], [−r1, r0, 0]]
+            for a in range(3):
+                h[a, 6] = -(c[a, 1] * r2 - c[a, 2] * r1)
+                h[a, 7] = -(-c[a, 0] * r2 + c[a, 2] * r0)
+                h[a, 8] = -(c[a, 0] * r1 - c[a, 1] * r0)
+        if latency > 0.0:
+            ax, ay, az = accel[i, 0], accel[i, 1], accel[i, 2]
+            half = 0.5 * latency * latency
+            px += -vx * latency + half * ax
+            py += -vy * latency + half * ay
+            pz += -vz * latency + half * az
+            vx -= ax * latency
+            vy -= ay * latency
+            vz -= az * latency
+            for a in range(3):
+                h[a, 3 + a] -= latency
+        nu[0], nu[1], nu[2] = position[i, 0] - px, position[i, 1] - py, position[i, 2] - pz
+        nu[3], nu[4], nu[5] = velocity[i, 0] - vx, velocity[i, 1] - vy, velocity[i, 2] - vz
+        ok = valid[i]
+        for a in range(6):
+            if not math.isfinite(nu[a]):
+                ok = False
+        if not ok:
+            nis[i] = np.nan
+            continue
+        nis[i] = _update_one(xi, p[i], nu, h, r[i])
+
+
+@njit(cache=True)
+def baro_update(x, p, lagged, first, beta, lag, earth_radius, pad_altitude, geo_z0, pressure, variance_pa,
+                t0_over_lapse, p0, exponent, nis):
+    """The barometer's update of every filter (:meth:`ErrorStateEkf._baro_update`), in place.
 
     ``lagged`` (N,) is the sensor's lag replayed on the predicted geopotential height (set to it when
-    ``first``); ``h`` (N, 1, 15) and ``resid`` (N, 1) are written; the pressure altitude is
-    (T₀/L)(1 − (p/p₀)^exponent).
+    ``first``); the pressure altitude is (T₀/L)(1 − (p/p₀)^exponent), its variance (dh/dp)² ``variance_pa``
+    (N,) (the noise and the quantisation, Pa²); ``nis`` (N,) is written (NaN where the pressure is not finite).
     """
+    h = np.zeros((1, 15))
+    nu = np.empty(1)
+    r = np.empty((1, 1))
     for i in range(x.shape[0]):
-        z = x[i, 2]
+        xi = x[i]
+        z = xi[2]
         predicted = earth_radius * z / (earth_radius + z)
         lagged[i] = predicted if first else beta * lagged[i] + (1.0 - beta) * predicted
         slope = (earth_radius / (earth_radius + z)) ** 2
-        h[i, 0, 2] = slope
-        h[i, 0, 5] = -slope * lag
+        h[0, 2] = slope
+        h[0, 5] = -slope * lag
         measured = t0_over_lapse * (1.0 - (pressure[i] / p0) ** exponent) - pad_altitude[i]
-        resid[i, 0] = measured - (lagged[i] - geo_z0[i])
+        nu[0] = measured - (lagged[i] - geo_z0[i])
+        if not math.isfinite(nu[0]):
+            nis[i] = np.nan
+            continue
+        dh = -t0_over_lapse * exponent * (pressure[i] / p0) ** (exponent - 1.0) / p0
+        r[0, 0] = dh * dh * variance_pa[i]
+        nis[i] = _update_one(xi, p[i], nu, h, r)
