@@ -55,8 +55,8 @@ from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, M
 from ..sensors.barometer import _EXPONENT, _LAPSE, _P0, _T0, pressure_altitude
 from ..sensors.base import ERROR_STATE, N_ERROR_STATE, dcm_bi_batch
 from .alignment import AlignmentSolution
-from .kernels import (MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, baro_update, gps_update, propagate,
-                      update, write_estimate)
+from .kernels import (MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, baro_update, enter_descent, gps_update,
+                      propagate, update, write_estimate)
 
 __all__ = ["ErrorStateEkf", "EkfState", "MassProfile", "EARTH_RADIUS"]
 
@@ -119,11 +119,14 @@ class MassProfile:
         self.wet_mass, self.dry_mass = float(wet_mass), float(dry_mass)
         self.wet_cg, self.dry_cg = float(wet_cg), float(dry_cg)
         self._t_end = float(self.time[-1]) if impulse[-1] > 0 else math.inf
+        self._t_start = float(self.time[0])
 
     def at(self, t: float) -> tuple[float, float]:
         """Mass (kg) and CG station (m) at time ``t``."""
         if t >= self._t_end:
             return self.dry_mass, self.dry_cg
+        if t <= self._t_start:
+            return self.wet_mass, self.wet_cg
         m = float(np.interp(t, self.time, self.mass, left=self.wet_mass, right=self.dry_mass))
         span = self.wet_mass - self.dry_mass
         frac = (m - self.dry_mass) / span if span > 0 else 0.0
@@ -330,17 +333,11 @@ class ErrorStateEkf(Block):
                 "filter": EkfState(t, self.x[:, X_BG:X_BG + 3].copy(), self.x[:, X_BA:X_BA + 3].copy(), self.mode.copy())}
 
     def _descent_mode(self, t: float) -> None:
-        if not self._any_falling and not (self._all_launched and (self.x[:, 5] < 0.0).any()):
-            return
-        self._any_falling = True
-        falling = self.launched & (self.x[:, 5] < 0.0) & (self.mode == MODE_INERTIAL)
-        self.falling_since = np.where(falling, np.minimum(self.falling_since, t), np.inf)
-        enter = falling & (t - self.falling_since >= self.descent_delay_s)
-        if np.any(enter):
-            # position and velocity decouple from the attitude and the biases, which the plant no longer has
-            self.P[enter, 0:6, 6:15] = 0.0
-            self.P[enter, 6:15, 0:6] = 0.0
-            self.mode[enter] = MODE_DESCENT
+        if not self._any_falling:
+            if not (self._all_launched and (self.x[:, 5] < 0.0).any()):
+                return
+            self._any_falling = True
+        enter_descent(self.x, self.P, self.mode, self.launched, self.falling_since, float(t), self.descent_delay_s)
 
     def _gps_update(self, fix: GpsFix, gyro: np.ndarray, xcg: float) -> None:
         gps = self.gps
@@ -354,7 +351,7 @@ class ErrorStateEkf(Block):
         nis = np.empty(self.n)
         gps_update(self.x, self.P, self.mode, np.ascontiguousarray(fix.position_enu, dtype=float),
                    np.ascontiguousarray(fix.velocity_enu, dtype=float),
-                   np.ascontiguousarray(np.broadcast_to(fix.valid, (self.n,)), dtype=np.bool_), gyro,
+                   np.ascontiguousarray(fix.valid, dtype=np.bool_), gyro,
                    self._gps_antenna, gps.station is not None, float(gps.latency_s), self._accel, self._gps_r, nis)
         self.innovations["gps"].append((fix.t, nis))
 

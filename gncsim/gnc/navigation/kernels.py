@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["propagate", "update", "gps_update", "baro_update", "write_estimate" "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
+__all__ = ["propagate", "update", "gps_update", "baro_update", "enter_descent", "write_estimate" "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
 
 X_P, X_V, X_Q, X_BG, X_BA = 0, 3, 6, 10, 13
 N_NOMINAL = 16
@@ -402,3 +402,26 @@ def baro_update(x, p, lagged, first, beta, lag, earth_radius, pad_altitude, geo_
         dh = -t0_over_lapse * exponent * (pressure[i] / p0) ** (exponent - 1.0) / p0
         r[0, 0] = dh * dh * variance_pa[i]
         nis[i] = _update_one(xi, p[i], nu, h, r)
+
+
+@njit(cache=True)
+def enter_descent(x, p, mode, launched, falling_since, t, delay):
+    """Descent mode for the flights whose estimated vertical speed has been negative for ``delay`` s, in place.
+
+    ``falling_since`` (N,) keeps when each launched, strapdown flight's estimated v_z turned negative (∞ while
+    it is not); a flight entering descent mode has its position and velocity decoupled from the attitude and
+    the biases (the plant no longer has them).
+    """
+    for i in range(x.shape[0]):
+        if launched[i] and x[i, 5] < 0.0 and mode[i] == MODE_INERTIAL:
+            if t < falling_since[i]:
+                falling_since[i] = t
+            if t - falling_since[i] >= delay:
+                pi = p[i]
+                for a in range(6):
+                    for b in range(6, 15):
+                        pi[a, b] = 0.0
+                        pi[b, a] = 0.0
+                mode[i] = MODE_DESCENT
+        else:
+            falling_since[i] = np.inf

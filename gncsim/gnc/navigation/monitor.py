@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from ...dynamics import layout as L
 from ...flight.truth import PlantTruth
@@ -22,6 +23,24 @@ from .attitude import attitude_error
 __all__ = ["NavigationErrorMonitor", "estimation_errors"]
 
 _LANDING_HEIGHT_M = 10.0
+
+
+@njit(cache=True)
+def _events(vz, phase, agl, apogee_done, powered, landed, landing_height, apogee, landing):
+    """Flights that have just passed apogee (first sample with v_z ≤ 0 in flight) and that are about to land.
+
+    Writes ``apogee`` and ``landing`` (N,) bool and marks the apogees done; returns whether any is set.
+    """
+    any_event = False
+    for i in range(vz.shape[0]):
+        descending = vz[i] <= 0.0 and phase[i] >= powered
+        apogee[i] = descending and not apogee_done[i]
+        # the last sample before touchdown: kept over the last metres (the loop ends at touchdown)
+        landing[i] = descending and agl[i] < landing_height and phase[i] < landed
+        if apogee[i]:
+            apogee_done[i] = True
+        any_event = any_event or apogee[i] or landing[i]
+    return any_event
 
 
 def estimation_errors(estimate: NavEstimate, truth: PlantTruth) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -58,22 +77,21 @@ class NavigationErrorMonitor(Block):
         self.errors = {key: np.full((n, 3), np.nan) for key in ("apogee", "landing")}
         self.attitude = {key: np.full((n, 3), np.nan) for key in ("apogee", "landing")}
         self.done = {"apogee": np.zeros(n, dtype=bool)}
+        self._events = {key: np.zeros(n, dtype=bool) for key in ("apogee", "landing")}
 
     def step(self, t, inputs):
-        """Keep the errors of the flights that have just passed apogee or landed."""
+        """Keep the errors of the flights that have just passed apogee or landed (computed only then)."""
         truth = inputs["truth"]
-        phase = np.asarray(truth.phase)
-        descending = (truth.velocity_enu[:, 2] <= 0.0) & (phase >= L.POWERED)
-        events = {"apogee": descending & ~self.done["apogee"],
-                  # the last sample before touchdown: kept over the last metres (the loop ends at touchdown)
-                  "landing": descending & (truth.altitude_agl < _LANDING_HEIGHT_M) & (phase < L.LANDED)}
+        events = self._events
+        if not _events(truth.velocity_enu[:, 2], np.asarray(truth.phase), truth.altitude_agl, self.done["apogee"],
+                       L.POWERED, L.LANDED, _LANDING_HEIGHT_M, events["apogee"], events["landing"]):
+            return {}
+        e_p, e_v, e_a = estimation_errors(inputs["estimate"], truth)
         for key, new in events.items():
-            if np.any(new):
-                e_p, e_v, e_a = estimation_errors(inputs["estimate"], truth)
+            if new.any():
                 self.errors[key][new] = np.stack([np.linalg.norm(e_p, axis=1), np.linalg.norm(e_v, axis=1),
                                                   np.zeros(len(e_p))], axis=1)[new]
                 self.attitude[key][new] = e_a[new]
-        self.done["apogee"] |= events["apogee"]
         return {}
 
     def metrics(self, i: int = 0) -> dict[str, float]:
