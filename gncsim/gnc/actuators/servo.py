@@ -26,7 +26,11 @@ import math
 import numpy as np
 from scipy.linalg import expm
 
-__all__ = ["ServoBank"]
+__all__ = ["ServoBank", "DISPERSIBLE"]
+
+
+#: Servo fields that may hold one value per flight (contract C3).
+DISPERSIBLE = ("time_constant", "natural_frequency", "damping", "rate_limit", "max_deflection")
 
 
 class ServoBank:
@@ -36,22 +40,25 @@ class ServoBank:
     ----------
     order : int
         1 (time constant) or 2 (natural frequency and damping).
-    time_constant : float
+    time_constant : float or array_like (N,)
         τ, s (first order; 0 for an ideal servo that reaches the command at once, within its rate limit).
-    natural_frequency, damping : float
+    natural_frequency, damping : float or array_like (N,)
         ω_n, rad/s, and ζ (second order).
-    rate_limit : float
+    rate_limit : float or array_like (N,)
         Maximum |δ̇|, rad/s (``inf`` for none).
-    max_deflection : float
+    max_deflection : float or array_like (N,)
         Maximum |δ|, rad.
     deadband, backlash, resolution : float
         Deadband on the servo error, play of the output shaft, command quantum; rad (0 for none).
     internal_rate_hz : float
         Sub-step rate of the second-order model, Hz.
+
+    The five dynamic fields take one value per flight (contract C3): the servos of flight i then have
+    flight i's values, exactly as if it flew alone.
     """
 
-    def __init__(self, *, order: int = 1, time_constant: float = 0.02, natural_frequency: float = 60.0,
-                 damping: float = 0.7, rate_limit: float = math.inf, max_deflection: float = math.radians(10.0),
+    def __init__(self, *, order: int = 1, time_constant=0.02, natural_frequency=60.0,
+                 damping=0.7, rate_limit=math.inf, max_deflection=math.radians(10.0),
                  deadband: float = 0.0, backlash: float = 0.0, resolution: float = 0.0,
                  internal_rate_hz: float = 2000.0):
         if order not in (1, 2):
@@ -60,27 +67,51 @@ class ServoBank:
                   "rate_limit": rate_limit, "max_deflection": max_deflection, "deadband": deadband,
                   "backlash": backlash, "resolution": resolution, "internal_rate_hz": internal_rate_hz}
         for key, value in checks.items():
-            value = float(value)
-            if math.isnan(value) or value < 0.0:
+            a = np.asarray(value, dtype=float)
+            if a.ndim > (1 if key in DISPERSIBLE else 0):
+                raise ValueError(f"servo {key} must be a number{' or one per flight' if key in DISPERSIBLE else ''}, "
+                                 f"got shape {a.shape}")
+            if np.any(np.isnan(a)) or np.any(a < 0.0):
                 raise ValueError(f"servo {key} must be zero or positive, got {value!r}")
         for key in ("natural_frequency", "rate_limit", "max_deflection", "internal_rate_hz"):
-            if not float(checks[key]) > 0.0:
+            if not np.all(np.asarray(checks[key], dtype=float) > 0.0):
                 raise ValueError(f"servo {key} must be positive, got {checks[key]!r}")
         self.order = int(order)
-        self.tau = float(time_constant)
-        self.wn = float(natural_frequency)
-        self.zeta = float(damping)
-        self.rate_limit = float(rate_limit)
-        self.max_deflection = float(max_deflection)
+        as_given = lambda v: float(v) if np.ndim(v) == 0 else np.asarray(v, dtype=float).copy()  # noqa: E731
+        self.tau = as_given(time_constant)
+        self.wn = as_given(natural_frequency)
+        self.zeta = as_given(damping)
+        self.rate_limit = as_given(rate_limit)
+        self.max_deflection = as_given(max_deflection)
         self.deadband = float(deadband)
         self.backlash = float(backlash)
         self.resolution = float(resolution)
         self.internal_dt = 1.0 / float(internal_rate_hz)
-        self._phi_cache: dict[float, np.ndarray] = {}
-        self.reset(1, 1)
+        self._phi_cache: dict[float, tuple] = {}
+        sizes = {np.size(v) for v in (self.tau, self.wn, self.zeta, self.rate_limit, self.max_deflection) if np.ndim(v)}
+        if len(sizes) > 1:
+            raise ValueError(f"the servo's per-flight fields have different numbers of flights ({sorted(sizes)})")
+        self.reset(sizes.pop() if sizes else 1, 1)
+
+    def _column(self, value, n: int, key: str) -> np.ndarray:
+        """A dynamic field as an (N, 1) column (one row per flight, broadcast over the channels)."""
+        a = np.asarray(value, dtype=float)
+        if a.ndim == 1 and a.shape != (n,):
+            raise ValueError(f"servo {key} has {a.size} values for a batch of {n} flights")
+        return np.ascontiguousarray(np.broadcast_to(a, (n,)), dtype=float).reshape(n, 1)
 
     def reset(self, n: int, k: int) -> None:
         """Zero the servos of a batch of ``n`` flights, ``k`` channels each."""
+        self._tau = self._column(self.tau, n, "time_constant")
+        self._wn = self._column(self.wn, n, "natural_frequency")
+        self._zeta = self._column(self.zeta, n, "damping")
+        self._rate = self._column(self.rate_limit, n, "rate_limit")
+        self._lim = self._column(self.max_deflection, n, "max_deflection")
+        # which closed form of the first-order model each flight's servo takes
+        self._ideal = self._tau == 0.0
+        self._free = ~self._ideal & ~np.isfinite(self._rate)
+        self._kinds = (bool(self._ideal.any()), bool(self._free.any()), bool((~self._ideal & ~self._free).any()))
+        self._phi_cache = {}
         self.position = np.zeros((n, k))     # servo (motor side)
         self.rate = np.zeros((n, k))
         self.output = np.zeros((n, k))       # output shaft, after the backlash
@@ -96,8 +127,8 @@ class ServoBank:
         c = np.asarray(command, dtype=float)
         if self.resolution > 0.0:
             c = np.round(c / self.resolution) * self.resolution
-        self.saturated = np.abs(c) > self.max_deflection
-        c = np.clip(c, -self.max_deflection, self.max_deflection)
+        self.saturated = np.abs(c) > self._lim
+        c = np.clip(c, -self._lim, self._lim)
         if self.deadband > 0.0:
             c = np.where(np.abs(c - self.position) <= self.deadband, self.position, c)
         self.command = c
@@ -133,45 +164,58 @@ class ServoBank:
 
     # -------------------------------------------------------------- models
     def _first_order(self, h: float) -> None:
-        c, x0, R, tau = self.command, self.position, self.rate_limit, self.tau
+        c, x0, R, tau = self.command, self.position, self._rate, self._tau
         e0 = c - x0
-        s = np.sign(e0)
-        band = R * tau                              # the error below which the servo is linear
-        if tau == 0.0:
-            x = x0 + np.clip(e0, -R * h, R * h)
-            rate = (x - x0) / h
-        elif not math.isfinite(R):
-            x = c - e0 * math.exp(-h / tau)
-            rate = (c - x) / tau
-        else:
-            slew = np.abs(e0) > band
-            t_slew = np.where(slew, (np.abs(e0) - band) / R, 0.0)
-            slewing = h <= t_slew
-            e_lin = np.where(slew, s * band, e0)                        # error when the linear part starts
-            x_lin = c - e_lin * np.exp(-(h - np.minimum(t_slew, h)) / tau)
-            x = np.where(slewing, x0 + s * R * h, x_lin)
-            rate = np.where(slewing, s * R, (c - x) / tau)
-        self.position = np.clip(x, -self.max_deflection, self.max_deflection)
+        ideal, free, limited = self._kinds
+        x = rate = None
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            if ideal:                                   # τ = 0: reaches the command within its rate limit
+                x = x0 + np.clip(e0, -R * h, R * h)
+                rate = (x - x0) / h
+            if free:                                    # no rate limit: exponential decay
+                xf = c - e0 * np.exp(-h / tau)
+                rf = (c - xf) / tau
+                x, rate = (xf, rf) if x is None else (np.where(self._free, xf, x), np.where(self._free, rf, rate))
+            if limited:                                 # slews at ±R while |c − δ| > Rτ, then decays
+                s = np.sign(e0)
+                band = R * tau                          # the error below which the servo is linear
+                slew = np.abs(e0) > band
+                t_slew = np.where(slew, (np.abs(e0) - band) / R, 0.0)
+                slewing = h <= t_slew
+                e_lin = np.where(slew, s * band, e0)                    # error when the linear part starts
+                x_lin = c - e_lin * np.exp(-(h - np.minimum(t_slew, h)) / tau)
+                xl = np.where(slewing, x0 + s * R * h, x_lin)
+                rl = np.where(slewing, s * R, (c - xl) / tau)
+                if x is None:
+                    x, rate = xl, rl
+                else:
+                    general = ~self._ideal & ~self._free
+                    x, rate = np.where(general, xl, x), np.where(general, rl, rate)
+        self.position = np.clip(x, -self._lim, self._lim)
         self.rate = rate
 
-    def _phi(self, h: float) -> np.ndarray:
+    def _phi(self, h: float) -> tuple:
+        """The six coefficients of the exact step over ``h`` of every flight, (N, 1) each (one expm per distinct ω_n, ζ)."""
         phi = self._phi_cache.get(h)
         if phi is None:
-            wn, z = self.wn, self.zeta
-            a = np.array([[0.0, 1.0, 0.0], [-wn * wn, -2.0 * z * wn, wn * wn], [0.0, 0.0, 0.0]])
-            phi = expm(a * h)[:2, :]
+            pairs, inverse = np.unique(np.concatenate([self._wn, self._zeta], axis=1), axis=0, return_inverse=True)
+            blocks = np.empty((pairs.shape[0], 2, 3))
+            for j, (wn, z) in enumerate(pairs):     # distinct servos, not flights: once per step length
+                a = np.array([[0.0, 1.0, 0.0], [-wn * wn, -2.0 * z * wn, wn * wn], [0.0, 0.0, 0.0]])
+                blocks[j] = expm(a * h)[:2, :]
+            per_flight = blocks[np.asarray(inverse).reshape(-1)]
+            phi = tuple(per_flight[:, r, col].reshape(-1, 1).copy() for r in range(2) for col in range(3))
             self._phi_cache[h] = phi
         return phi
 
     def _second_order(self, h: float) -> None:
-        phi = self._phi(h)
+        p00, p01, p02, p10, p11, p12 = self._phi(h)
         x0, v0, c = self.position, self.rate, self.command
-        x = phi[0, 0] * x0 + phi[0, 1] * v0 + phi[0, 2] * c
-        v = phi[1, 0] * x0 + phi[1, 1] * v0 + phi[1, 2] * c
-        R, lim = self.rate_limit, self.max_deflection
-        if math.isfinite(R):
-            x = np.clip(x, x0 - R * h, x0 + R * h)
-            v = np.clip(v, -R, R)
+        x = p00 * x0 + p01 * v0 + p02 * c
+        v = p10 * x0 + p11 * v0 + p12 * c
+        R, lim = self._rate, self._lim
+        x = np.clip(x, x0 - R * h, x0 + R * h)      # the identity where there is no rate limit (R = ∞)
+        v = np.clip(v, -R, R)
         pinned = ((x >= lim) & (v > 0.0)) | ((x <= -lim) & (v < 0.0))
         self.position = np.clip(x, -lim, lim)
         self.rate = np.where(pinned, 0.0, v)

@@ -35,8 +35,8 @@ class PIDLoop:
         ``roll``, ``pitch`` or ``yaw``: the command column it writes.
     signal : str
         What it measures.
-    kp, ki, kd : float
-        Gains (command units per rad, rad/s …).
+    kp, ki, kd : float or array_like (N,)
+        Gains (command units per rad, rad/s …); one per flight for a batch (contract C3).
     setpoint : float
         Reference r.
     output_limit : float
@@ -54,14 +54,18 @@ class PIDLoop:
         values = {"kp": kp, "ki": ki, "kd": kd, "setpoint": setpoint, "output_limit": output_limit,
                   "derivative_filter": derivative_filter}
         for key, value in values.items():
-            value = float(value)
-            if math.isnan(value) or (key not in ("setpoint", "output_limit") and not math.isfinite(value)):
+            a = np.asarray(value, dtype=float)
+            if a.ndim > (1 if key in ("kp", "ki", "kd") else 0):
+                raise ValueError(f"{key} must be a number{' or one per flight' if key in ('kp', 'ki', 'kd') else ''}, "
+                                 f"got shape {a.shape}")
+            if np.any(np.isnan(a)) or (key not in ("setpoint", "output_limit") and not np.all(np.isfinite(a))):
                 raise ValueError(f"{key} must be finite, got {value!r}")
         if float(output_limit) <= 0.0:
             raise ValueError(f"output_limit must be positive, got {output_limit!r}")
         if float(derivative_filter) < 0.0:
             raise ValueError(f"derivative_filter must be zero or positive, got {derivative_filter!r}")
-        self.kp, self.ki, self.kd = float(kp), float(ki), float(kd)
+        self.kp, self.ki, self.kd = (float(g) if np.ndim(g) == 0 else np.asarray(g, dtype=float).copy()
+                                     for g in (kp, ki, kd))
         self.setpoint, self.limit, self.tf = float(setpoint), float(output_limit), float(derivative_filter)
 
 
@@ -91,6 +95,11 @@ class PIDController(ControllerBlock):
     def reset_law(self, n):
         """Zero the integrators and the derivative filters."""
         k = len(self.loops)
+        for lp in self.loops:
+            for key in ("kp", "ki", "kd"):
+                gain = getattr(lp, key)
+                if np.ndim(gain) and np.shape(gain) != (n,):
+                    raise ValueError(f"PID {key} of the {lp.axis} loop has {np.size(gain)} values for a batch of {n} flights")
         self.integral = np.zeros((n, k))
         self.rate_f = np.zeros((n, k))
         self.prev = np.full((n, k), np.nan)
