@@ -55,7 +55,7 @@ def test_the_navigation_covariance_scale_disperses_and_scales_the_process_noise(
     p = np.zeros((3, 15, 15))
     zero, accel = np.zeros((3, 3)), np.tile([0.0, 0.0, ekf.gravity], (3, 1))
     propagate(x, p, ekf.mode, zero, zero, accel, accel, 0.01, zero, ekf.gravity, 0.0, 0.0, *ekf._q, ekf._q_descent,
-              ekf.scale, np.zeros((3, 14)), np.zeros((3, 3)))
+              ekf.scale, np.zeros((3, 14)), np.zeros((3, 3)), np.zeros(3, dtype=bool), 2.0 * ekf.gravity)
     assert p[0, 3, 3] > 0.0 and p[0, 6, 6] > 0.0
     for k in (3, 6, 9, 12):
         np.testing.assert_allclose(p[:, k, k] / p[1, k, k], values[:, 0], rtol=1e-12)

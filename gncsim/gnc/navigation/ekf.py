@@ -261,6 +261,9 @@ class ErrorStateEkf(Block):
         self._tile = lambda a: np.ascontiguousarray(np.broadcast_to(a, (n,) + np.shape(a)), dtype=float)
         self._q = tuple(self._tile(q) for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
         self._q_descent = np.full(n, self.q_descent)
+        self._propagation = (self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale,
+                             self._nav, self._accel)
+        self._mode_out = self.mode.copy()  # the mode as the filter outputs it (a new array when it changes)
 
     def _start(self, al: AlignmentSolution) -> None:
         n = self.n
@@ -292,21 +295,16 @@ class ErrorStateEkf(Block):
         if self._t_last is None:
             self._start(inputs["alignment"])
             dt = 0.0
+            gyro0, accel0 = gyro, accel
         else:
             dt = t - self._t_last
+            gyro0, accel0 = self._imu_last
         self._t_last = t
-        if not self._all_launched:
-            self.launched |= np.einsum("ij,ij->i", accel, accel) > _LAUNCH_ACCEL ** 2
-            self._all_launched = bool(self.launched.all())
-        gyro0, accel0 = (gyro, accel) if self._imu_last is None else self._imu_last
         self._imu_last = (gyro, accel)
-        rate = (gyro - gyro0) / dt if dt > 0 else np.zeros_like(gyro)
-        lever = self._lever_buf
-        lever[:, 0] = xcg - self.imu.station
+        self._lever_buf[:, 0] = xcg - self.imu.station
         # the samples at both ends of the step (trapezoidal rule)
-        propagate(self.x, self.P, self.mode, 0.5 * (gyro0 + gyro), rate, accel0, accel, float(dt), lever,
-                  self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale, self._nav,
-                  self._accel)
+        self._all_launched = propagate(self.x, self.P, self.mode, gyro0, gyro, accel0, accel, float(dt),
+                                       self._lever_buf, *self._propagation, self.launched, _LAUNCH_ACCEL)
         self._descent_mode(t)
         updated = False
         gps = inputs.get("gps")
@@ -330,14 +328,15 @@ class ErrorStateEkf(Block):
         nav = nav.copy()
         nav[:, 13] = mass
         return {"estimate": NavEstimate(t, nav, self.P.copy()),
-                "filter": EkfState(t, self.x[:, X_BG:X_BG + 3].copy(), self.x[:, X_BA:X_BA + 3].copy(), self.mode.copy())}
+                "filter": EkfState(t, self.x[:, X_BG:X_BG + 3].copy(), self.x[:, X_BA:X_BA + 3].copy(), self._mode_out)}
 
     def _descent_mode(self, t: float) -> None:
         if not self._any_falling:
             if not (self._all_launched and (self.x[:, 5] < 0.0).any()):
                 return
             self._any_falling = True
-        enter_descent(self.x, self.P, self.mode, self.launched, self.falling_since, float(t), self.descent_delay_s)
+        if enter_descent(self.x, self.P, self.mode, self.launched, self.falling_since, float(t), self.descent_delay_s):
+            self._mode_out = self.mode.copy()
 
     def _gps_update(self, fix: GpsFix, gyro: np.ndarray, xcg: float) -> None:
         gps = self.gps

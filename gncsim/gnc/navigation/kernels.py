@@ -56,9 +56,9 @@ def _rotate_quat(x, i0, rx, ry, rz):
 
 
 @njit(cache=True)
-def propagate(x, p, mode, gyro, gyro_rate, accel_start, accel, dt, lever, gravity, grav_k1, grav_k2, q_gyro, q_accel, q_gyro_bias,
-              q_accel_bias, q_descent, scale, nav_out, accel_out):
-    """One strapdown step of every filter (eqs. in :mod:`gncsim.gnc.navigation.ekf`), in place.
+def propagate(x, p, mode, gyro_start, gyro_end, accel_start, accel, dt, lever, gravity, grav_k1, grav_k2, q_gyro, q_accel,
+              q_gyro_bias, q_accel_bias, q_descent, scale, nav_out, accel_out, launched, launch_accel):
+    """One strapdown step of every filter (eqs. in :mod:`gncsim.gnc.navigation.ekf`), in place; launch detection.
 
     Parameters
     ----------
@@ -68,12 +68,11 @@ def propagate(x, p, mode, gyro, gyro_rate, accel_start, accel, dt, lever, gravit
         Error covariances.
     mode : (N,) int64
         :data:`MODE_INERTIAL` or :data:`MODE_DESCENT`.
-    gyro : (N, 3)
-        Angular rate over the step (the average of the samples at its ends), rad/s.
+    gyro_start, gyro_end : (N, 3)
+        Angular rate at the start and at the end of the step, rad/s (the step uses their average, and their
+        difference over Δt as the angular acceleration).
     accel_start, accel : (N, 3)
         Specific force at the IMU at the start and at the end of the step, m/s².
-    gyro_rate : (N, 3)
-        The angular acceleration over the step (the difference of the gyro's samples over Δt), rad/s².
     dt : float
         Time since the last step, s.
     lever : (N, 3)
@@ -90,8 +89,26 @@ def propagate(x, p, mode, gyro, gyro_rate, accel_start, accel, dt, lever, gravit
         The estimate in the plant's layout (p, v_B, q_IB, ω_B; mass left to the caller).
     accel_out : (N, 3)
         The estimated acceleration of the CG at the end of the step, ENU, m/s² (zero in descent mode).
+    launched : (N,) bool
+        Set where the specific force at the end of the step exceeds ``launch_accel`` (m/s²).
+
+    Returns
+    -------
+    bool
+        Whether every flight is launched.
     """
     n = x.shape[0]
+    all_launched = True
+    gyro = np.empty((n, 3))
+    gyro_rate = np.zeros((n, 3))
+    for i in range(n):
+        for k in range(3):
+            gyro[i, k] = 0.5 * (gyro_start[i, k] + gyro_end[i, k])
+            if dt > 0:
+                gyro_rate[i, k] = (gyro_end[i, k] - gyro_start[i, k]) / dt
+        if not launched[i]:
+            launched[i] = accel[i, 0] * accel[i, 0] + accel[i, 1] * accel[i, 1] + accel[i, 2] * accel[i, 2] > launch_accel ** 2
+            all_launched = all_launched and launched[i]
     c = np.empty((3, 3))
     qm = np.empty(4)
     f_mat = np.empty((15, 15))
@@ -228,6 +245,7 @@ def propagate(x, p, mode, gyro, gyro_rate, accel_start, accel, dt, lever, gravit
         for k in range(4):
             out[6 + k] = xi[X_Q + k]
         out[10], out[11], out[12] = wx, wy, wz
+    return all_launched
 
 
 @njit(cache=True)
@@ -410,8 +428,9 @@ def enter_descent(x, p, mode, launched, falling_since, t, delay):
 
     ``falling_since`` (N,) keeps when each launched, strapdown flight's estimated v_z turned negative (∞ while
     it is not); a flight entering descent mode has its position and velocity decoupled from the attitude and
-    the biases (the plant no longer has them).
+    the biases (the plant no longer has them). Returns whether some flight entered it.
     """
+    entered = False
     for i in range(x.shape[0]):
         if launched[i] and x[i, 5] < 0.0 and mode[i] == MODE_INERTIAL:
             if t < falling_since[i]:
@@ -423,5 +442,7 @@ def enter_descent(x, p, mode, launched, falling_since, t, delay):
                         pi[a, b] = 0.0
                         pi[b, a] = 0.0
                 mode[i] = MODE_DESCENT
+                entered = True
         else:
             falling_since[i] = np.inf
+    return entered
