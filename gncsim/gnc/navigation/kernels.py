@@ -297,16 +297,108 @@ def write_estimate(x, gyro, out):
 
 @njit(cache=True)
 def _update_one(xi, pi, nu, hi, ri):
-    """The Joseph-form update of one filter (``xi`` (16,), ``pi`` (15, 15) in place); returns its NIS."""
-    ph = pi @ hi.T                      # (15, m)
-    s = hi @ ph + ri
-    s_inv = np.linalg.inv(s)
-    k = ph @ s_inv                      # (15, m)
-    nis = nu @ s_inv @ nu
-    dx = k @ nu
-    ikh = np.eye(15) - k @ hi
-    pn = ikh @ pi @ ikh.T + k @ ri @ k.T
-    pi[:, :] = 0.5 * (pn + pn.T)
+    """The Joseph-form update of one filter (``xi`` (16,), ``pi`` (15, 15) in place); returns its NIS.
+
+    K = P Hᵀ S⁻¹ with S = H P Hᵀ + R; P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ, symmetrised; the error state K ν is
+    injected into the nominal state (the attitude as a rotation of the body frame).
+    """
+    m = nu.shape[0]
+    ph = np.zeros((15, m))
+    for a in range(15):
+        for j in range(m):
+            acc = 0.0
+            for b in range(15):
+                hb = hi[j, b]
+                if hb != 0.0:
+                    acc += pi[a, b] * hb
+            ph[a, j] = acc
+    # S and its inverse (Gauss-Jordan with partial pivoting; m ≤ 6)
+    aug = np.zeros((m, 2 * m))
+    for j in range(m):
+        for l in range(m):
+            acc = ri[j, l]
+            for b in range(15):
+                hb = hi[j, b]
+                if hb != 0.0:
+                    acc += hb * ph[b, l]
+            aug[j, l] = acc
+        aug[j, m + j] = 1.0
+    for col in range(m):
+        piv = col
+        for r in range(col + 1, m):
+            if abs(aug[r, col]) > abs(aug[piv, col]):
+                piv = r
+        if piv != col:
+            for c in range(2 * m):
+                aug[col, c], aug[piv, c] = aug[piv, c], aug[col, c]
+        d = 1.0 / aug[col, col]
+        for c in range(2 * m):
+            aug[col, c] *= d
+        for r in range(m):
+            if r != col:
+                f = aug[r, col]
+                if f != 0.0:
+                    for c in range(2 * m):
+                        aug[r, c] -= f * aug[col, c]
+    s_inv = aug[:, m:]
+    k = np.zeros((15, m))
+    for a in range(15):
+        for j in range(m):
+            acc = 0.0
+            for l in range(m):
+                acc += ph[a, l] * s_inv[l, j]
+            k[a, j] = acc
+    nis = 0.0
+    for j in range(m):
+        for l in range(m):
+            nis += nu[j] * s_inv[j, l] * nu[l]
+    dx = np.zeros(15)
+    for a in range(15):
+        acc = 0.0
+        for j in range(m):
+            acc += k[a, j] * nu[j]
+        dx[a] = acc
+    # Joseph form
+    ikh = np.zeros((15, 15))
+    for a in range(15):
+        for b in range(15):
+            acc = 0.0
+            for j in range(m):
+                acc += k[a, j] * hi[j, b]
+            ikh[a, b] = -acc
+        ikh[a, a] += 1.0
+    ap = np.zeros((15, 15))
+    for a in range(15):
+        for b in range(15):
+            acc = 0.0
+            for c in range(15):
+                f = ikh[a, c]
+                if f != 0.0:
+                    acc += f * pi[c, b]
+            ap[a, b] = acc
+    kr = np.zeros((15, m))
+    for a in range(15):
+        for j in range(m):
+            acc = 0.0
+            for l in range(m):
+                acc += k[a, l] * ri[l, j]
+            kr[a, j] = acc
+    pn = np.zeros((15, 15))
+    for a in range(15):
+        for b in range(15):
+            acc = 0.0
+            for c in range(15):
+                f = ikh[b, c]
+                if f != 0.0:
+                    acc += ap[a, c] * f
+            for j in range(m):
+                acc += kr[a, j] * k[b, j]
+            pn[a, b] = acc
+    for a in range(15):
+        for b in range(a, 15):
+            v = 0.5 * (pn[a, b] + pn[b, a])
+            pi[a, b] = v
+            pi[b, a] = v
     for a in range(6):
         xi[a] += dx[a]
     _rotate_quat(xi, X_Q, dx[6], dx[7], dx[8])
