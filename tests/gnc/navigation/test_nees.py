@@ -72,15 +72,23 @@ def _consistent_calisto():
 
 
 def test_nees_lies_in_the_95_percent_bounds_for_most_of_the_ascent():
-    """The mean NEES of 50 flights inside its 95 % χ² bounds for ≥ 85 % of the ascent (measured: 86 %).
+    """The mean NEES of 50 flights inside its 95 % χ² bounds for ≥ 90 % of the ascent (measured: 98 %).
 
-    Outside: the first second on the rail, where the 1 m position prior is wider than the pad's exact
-    position (the NEES is low), and a slow rise in late coast (the NEES reaches 9.8 against a bound of 10.2).
+    The filter's launch point is drawn from its own 1 m position prior about the truth's (East and North):
+    with the truth exactly at the filter's start the prior is wider than the error and the NEES is low for
+    the first ten seconds (86 % inside). Outside now: part of the first second on the rail (the 1 m vertical
+    prior is wider than the barometer's exact pad zero).
     """
     loaded = _consistent_calisto()
     model = build_model(loaded)
     seeds = list(range(N_FLIGHTS))
     sw = build_flight_software(loaded, model, seeds=seeds)
+    ekf = next(b for b in sw.blocks if b.name == "navigation")
+    # the launch point as the flight computer knows it: the truth's pad plus a horizontal error drawn from the
+    # filter's position prior (the height is the barometer's zero, exact by construction)
+    rng = np.random.default_rng(1)
+    ekf.initial_position = np.asarray(ekf.initial_position, dtype=float) + rng.normal(
+        0.0, ekf.sigma_p0, (N_FLIGHTS, 3)) * np.array([1.0, 1.0, 0.0])
     probe = NeesProbe("nees", 100.0)
     sw = FlightSoftware(sw.blocks + [probe], record=False)
     plant = build_plant(model, N_FLIGHTS)
@@ -92,4 +100,4 @@ def test_nees_lies_in_the_95_percent_bounds_for_most_of_the_ascent():
     lo, hi = stats.chi2.ppf([0.025, 0.975], DOF * N_FLIGHTS) / N_FLIGHTS
     inside = (mean > lo) & (mean < hi)
     assert np.sum(up) > 2000                          # the ascent, 100 Hz for > 20 s
-    assert inside.mean() >= 0.85, (inside.mean(), np.percentile(mean, [5, 50, 95]))
+    assert inside.mean() >= 0.90, (inside.mean(), np.percentile(mean, [5, 50, 95]))
