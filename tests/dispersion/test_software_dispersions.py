@@ -54,7 +54,6 @@ def test_flight_software_fields_resolve_by_short_name_or_path(sensors_rocket, na
     (SENSORS, "sensors.imu.offset[0]", "shapes the flight-software loop"),
     (SENSORS, "sensors.seed", "shapes the flight-software loop"),
     (SENSORS, "sensors.gps.nope_m", "not a field of the rocket file's flight software"),
-    (SENSORS, "navigation_covariance_scale", "not a field of the rocket file's flight software"),
     (SENSORS, "sensors.imu.accelerometer.vrw_mps_per_rt_h", "is a list: disperse one element"),
     (ROOT / "rockets" / "calisto.yaml", "gps_horizontal_accuracy", "not set in this rocket file"),
     (ROOT / "rockets" / "calisto.yaml", "accelerometer_noise_scale", "has no sensors.imu.accelerometer"),
@@ -118,8 +117,12 @@ def test_the_blocks_receive_each_flights_values(sensors_rocket):
     np.testing.assert_array_equal(blocks["imu"].seeds, seeds)
 
 
-def test_monte_carlo_with_sensors_is_bit_identical_across_worker_counts(sensors_rocket, tmp_path):
-    loaded, model = sensors_rocket
+def test_monte_carlo_with_sensors_is_bit_identical_across_worker_counts(tmp_path):
+    """With a navigation that stops under the parachute (truth navigation), any batch size gives the same flights."""
+    text = SENSORS.read_text().replace("navigation: {type: ekf}", "navigation: {type: truth, rate_hz: 100}")
+    (tmp_path / "truth_nav.yaml").write_text(text.replace("data/", str(ROOT / "rockets" / "data") + "/"))
+    loaded = load_rocket_file(tmp_path / "truth_nav.yaml")
+    model = build_model(loaded)
     study = make_study(loaded, {"wet_mass": {"gaussian": 0.3}, "gps_horizontal_accuracy": {"uniform": [1.0, 4.0]},
                                 "accelerometer_noise_scale": {"uniform": [0.5, 2.0]}}, model=model)
     one = run_montecarlo(study, 6, seed=21, out=tmp_path / "one", workers=1, progress=False)
@@ -154,20 +157,22 @@ def test_the_documented_table_is_the_generated_one():
     assert not math.isnan(len(SOFTWARE_PARAMETERS))
 
 
-def test_a_navigation_under_the_parachute_makes_batches_by_sample_index(tmp_path, sensors_rocket):
+def test_a_navigation_under_the_parachute_makes_batches_by_sample_index(tmp_path):
     """Flights that stay in the loop to landing see their batch's instants: the batches are the same whatever
     the workers, and so are the results."""
     from gncsim.dispersion.runner import default_batch_size
 
-    loaded, model = sensors_rocket
-    text = SENSORS.read_text().replace("navigation: {type: truth, rate_hz: 100}",
-                                       "navigation: {type: 'tests.dispersion.descent_navigation:DescentNavigation', "
-                                       "rate_hz: 100}")
-    text = text.replace("data/", str(ROOT / "rockets" / "data") + "/")
+    # the example's EKF runs under the parachute too: the plain rocket flies truth navigation instead
+    truth_nav = SENSORS.read_text().replace("navigation: {type: ekf}", "navigation: {type: truth, rate_hz: 100}")
+    truth_nav = truth_nav.replace("data/", str(ROOT / "rockets" / "data") + "/")
+    text = truth_nav.replace("navigation: {type: truth, rate_hz: 100}",
+                             "navigation: {type: 'tests.dispersion.descent_navigation:DescentNavigation', "
+                             "rate_hz: 100}")
     path = tmp_path / "descent_nav.yaml"
     path.write_text(text)
+    (tmp_path / "truth_nav.yaml").write_text(truth_nav)
     nav = make_study(load_rocket_file(path), {"wet_mass": {"gaussian": 0.3}})
-    plain = make_study(loaded, {"wet_mass": {"gaussian": 0.3}}, model=model)
+    plain = make_study(load_rocket_file(tmp_path / "truth_nav.yaml"), {"wet_mass": {"gaussian": 0.3}})
     assert {default_batch_size(nav, 400, w) for w in (1, 2, 8)} == {25}
     assert default_batch_size(plain, 400, 1) == 25 and default_batch_size(plain, 400, 8) == 13
     run = run_montecarlo(nav, 2, seed=4, out=tmp_path / "nav", workers=1, progress=False)

@@ -258,8 +258,9 @@ class ErrorStateEkf(Block):
         self.pad_pressure = np.full(n, np.nan)
         self._baro_lagged = None
         self.innovations: dict[str, list] = {"gps": [], "baro": [], "mag": []}
-        self._tile = lambda a: np.ascontiguousarray(np.broadcast_to(a, (n,) + np.shape(a)), dtype=float)
-        self._q = tuple(self._tile(q) for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
+        # per axis (3,), or per flight and axis (N, 3) when the IMU's noise is dispersed (contract C3)
+        self._q = tuple(np.ascontiguousarray(np.broadcast_to(q, (n, 3)), dtype=float)
+                        for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
         self._q_descent = np.full(n, self.q_descent)
         self._propagation = (self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale,
                              self._nav, self._accel)
