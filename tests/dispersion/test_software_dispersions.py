@@ -117,13 +117,15 @@ def test_the_blocks_receive_each_flights_values(sensors_rocket):
     np.testing.assert_array_equal(blocks["imu"].seeds, seeds)
 
 
-def test_monte_carlo_with_sensors_is_bit_identical_across_worker_counts(sensors_rocket, tmp_path):
-    loaded, model = sensors_rocket
+def test_monte_carlo_with_sensors_is_bit_identical_across_worker_counts(tmp_path):
+    """With a navigation that stops under the parachute (truth navigation), any batch size gives the same flights."""
+    text = SENSORS.read_text().replace("navigation: {type: ekf}", "navigation: {type: truth, rate_hz: 100}")
+    (tmp_path / "truth_nav.yaml").write_text(text.replace("data/", str(ROOT / "rockets" / "data") + "/"))
+    loaded = load_rocket_file(tmp_path / "truth_nav.yaml")
+    model = build_model(loaded)
     study = make_study(loaded, {"wet_mass": {"gaussian": 0.3}, "gps_horizontal_accuracy": {"uniform": [1.0, 4.0]},
                                 "accelerometer_noise_scale": {"uniform": [0.5, 2.0]}}, model=model)
-    # the same batches (an EKF navigates under the parachute, so a flight's descent depends on its batch: fixed by the
-    # batch size, not by the worker count)
-    one = run_montecarlo(study, 6, seed=21, out=tmp_path / "one", workers=1, batch_size=2, progress=False)
+    one = run_montecarlo(study, 6, seed=21, out=tmp_path / "one", workers=1, progress=False)
     two = run_montecarlo(study, 6, seed=21, out=tmp_path / "two", workers=2, batch_size=2, progress=False)
     a = pq.read_table(one.results_path).sort_by("sample")
     b = pq.read_table(two.results_path).sort_by("sample")
@@ -161,7 +163,7 @@ def test_the_documented_table_is_the_generated_one():
     assert not math.isnan(len(SOFTWARE_PARAMETERS))
 
 
-def test_a_navigation_under_the_parachute_makes_batches_by_sample_index(tmp_path, sensors_rocket):
+def test_a_navigation_under_the_parachute_makes_batches_by_sample_index(tmp_path):
     """Flights that stay in the loop to landing see their batch's instants: the batches are the same whatever
     the workers, and so are the results."""
     from gncsim.dispersion.runner import default_batch_size

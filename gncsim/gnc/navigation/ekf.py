@@ -55,8 +55,8 @@ from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, M
 from ..sensors.barometer import _EXPONENT, _LAPSE, _P0, _T0, pressure_altitude
 from ..sensors.base import ERROR_STATE, N_ERROR_STATE, dcm_bi_batch
 from .alignment import AlignmentSolution
-from .kernels import (MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, baro_residual, propagate, update,
-                      write_estimate)
+from .kernels import (MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, baro_update, enter_descent, gps_update,
+                      propagate, update, write_estimate)
 
 __all__ = ["ErrorStateEkf", "EkfState", "MassProfile", "EARTH_RADIUS"]
 
@@ -64,15 +64,6 @@ EARTH_RADIUS = 6_356_766.0
 """Earth radius of the standard atmosphere's geopotential height, m."""
 
 _LAUNCH_ACCEL = 2.0 * 9.80665  # |f| above which the filter considers the rocket launched
-
-
-def _per_flight_rows(a, n: int) -> np.ndarray:
-    """``a`` as one row per flight, ``(n, ...)``: a per-flight array (a dispersed sensor field, contract C3) as it is,
-    a value shared by the batch repeated."""
-    a = np.asarray(a, dtype=float)
-    if a.ndim == 2 and a.shape[0] == n:
-        return np.ascontiguousarray(a)
-    return np.ascontiguousarray(np.broadcast_to(a, (n,) + a.shape))
 
 
 def _per_flight(value, n: int, what: str) -> np.ndarray:
@@ -128,11 +119,14 @@ class MassProfile:
         self.wet_mass, self.dry_mass = float(wet_mass), float(dry_mass)
         self.wet_cg, self.dry_cg = float(wet_cg), float(dry_cg)
         self._t_end = float(self.time[-1]) if impulse[-1] > 0 else math.inf
+        self._t_start = float(self.time[0])
 
     def at(self, t: float) -> tuple[float, float]:
         """Mass (kg) and CG station (m) at time ``t``."""
         if t >= self._t_end:
             return self.dry_mass, self.dry_cg
+        if t <= self._t_start:
+            return self.wet_mass, self.wet_cg
         m = float(np.interp(t, self.time, self.mass, left=self.wet_mass, right=self.dry_mass))
         span = self.wet_mass - self.dry_mass
         frac = (m - self.dry_mass) / span if span > 0 else 0.0
@@ -257,17 +251,20 @@ class ErrorStateEkf(Block):
         self._any_falling = False
         self._lever_buf = np.zeros((n, 3))
         self._lever_buf[:, 1], self._lever_buf[:, 2] = self.imu.offset
-        self._gps_h = None
-        self._baro_h = None
+        self._gps_r = None
         self._last_fix_t = -math.inf
         self._last_baro_t = -math.inf
         self._last_mag_t = -math.inf
         self.pad_pressure = np.full(n, np.nan)
         self._baro_lagged = None
         self.innovations: dict[str, list] = {"gps": [], "baro": [], "mag": []}
-        self._tile = lambda a: _per_flight_rows(a, n)
-        self._q = tuple(self._tile(q) for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
+        # per axis (3,), or per flight and axis (N, 3) when the IMU's noise is dispersed (contract C3)
+        self._q = tuple(np.ascontiguousarray(np.broadcast_to(q, (n, 3)), dtype=float)
+                        for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
         self._q_descent = np.full(n, self.q_descent)
+        self._propagation = (self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale,
+                             self._nav, self._accel)
+        self._mode_out = self.mode.copy()  # the mode as the filter outputs it (a new array when it changes)
 
     def _start(self, al: AlignmentSolution) -> None:
         n = self.n
@@ -299,21 +296,16 @@ class ErrorStateEkf(Block):
         if self._t_last is None:
             self._start(inputs["alignment"])
             dt = 0.0
+            gyro0, accel0 = gyro, accel
         else:
             dt = t - self._t_last
+            gyro0, accel0 = self._imu_last
         self._t_last = t
-        if not self._all_launched:
-            self.launched |= np.einsum("ij,ij->i", accel, accel) > _LAUNCH_ACCEL ** 2
-            self._all_launched = bool(self.launched.all())
-        gyro0, accel0 = (gyro, accel) if self._imu_last is None else self._imu_last
         self._imu_last = (gyro, accel)
-        rate = (gyro - gyro0) / dt if dt > 0 else np.zeros_like(gyro)
-        lever = self._lever_buf
-        lever[:, 0] = xcg - self.imu.station
+        self._lever_buf[:, 0] = xcg - self.imu.station
         # the samples at both ends of the step (trapezoidal rule)
-        propagate(self.x, self.P, self.mode, 0.5 * (gyro0 + gyro), rate, accel0, accel, float(dt), lever,
-                  self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale, self._nav,
-                  self._accel)
+        self._all_launched = propagate(self.x, self.P, self.mode, gyro0, gyro, accel0, accel, float(dt),
+                                       self._lever_buf, *self._propagation, self.launched, _LAUNCH_ACCEL)
         self._descent_mode(t)
         updated = False
         gps = inputs.get("gps")
@@ -337,76 +329,55 @@ class ErrorStateEkf(Block):
         nav = nav.copy()
         nav[:, 13] = mass
         return {"estimate": NavEstimate(t, nav, self.P.copy()),
-                "filter": EkfState(t, self.x[:, X_BG:X_BG + 3].copy(), self.x[:, X_BA:X_BA + 3].copy(), self.mode.copy())}
+                "filter": EkfState(t, self.x[:, X_BG:X_BG + 3].copy(), self.x[:, X_BA:X_BA + 3].copy(), self._mode_out)}
 
     def _descent_mode(self, t: float) -> None:
-        if not self._any_falling and not (self._all_launched and (self.x[:, 5] < 0.0).any()):
-            return
-        self._any_falling = True
-        falling = self.launched & (self.x[:, 5] < 0.0) & (self.mode == MODE_INERTIAL)
-        self.falling_since = np.where(falling, np.minimum(self.falling_since, t), np.inf)
-        enter = falling & (t - self.falling_since >= self.descent_delay_s)
-        if np.any(enter):
-            # position and velocity decouple from the attitude and the biases, which the plant no longer has
-            self.P[enter, 0:6, 6:15] = 0.0
-            self.P[enter, 6:15, 0:6] = 0.0
-            self.mode[enter] = MODE_DESCENT
+        if not self._any_falling:
+            if not (self._all_launched and (self.x[:, 5] < 0.0).any()):
+                return
+            self._any_falling = True
+        if enter_descent(self.x, self.P, self.mode, self.launched, self.falling_since, float(t), self.descent_delay_s):
+            self._mode_out = self.mode.copy()
 
     def _gps_update(self, fix: GpsFix, gyro: np.ndarray, xcg: float) -> None:
         gps = self.gps
-        n = self.n
-        if self._gps_h is None:
-            self._gps_h = np.ascontiguousarray(np.broadcast_to(gps.observation_matrix(), (n, 6, 15)))
-            self._gps_r = np.ascontiguousarray(np.broadcast_to(gps.measurement_covariance(), (n, 6, 6)))
-        h = self._gps_h.copy()
-        p_hat = self.x[:, 0:3].copy()
-        v_hat = self.x[:, 3:6].copy()
+        if self._gps_r is None:
+            self._gps_r = np.ascontiguousarray(np.broadcast_to(gps.measurement_covariance(), (self.n, 6, 6)), dtype=float)
+            self._gps_antenna = np.zeros(3)
+            if gps.station is not None:
+                self._gps_antenna[1:] = gps.offset[0], gps.offset[1]
         if gps.station is not None:
-            inertial = self.mode == MODE_INERTIAL
-            c_ib = np.transpose(dcm_bi_batch(self.x[:, X_Q:X_Q + 4]), (0, 2, 1))
-            ra = np.array([xcg - gps.station, gps.offset[0], gps.offset[1]])
-            w = gyro - self.x[:, X_BG:X_BG + 3]
-            rx = np.array([[0.0, -ra[2], ra[1]], [ra[2], 0.0, -ra[0]], [-ra[1], ra[0], 0.0]])
-            w_cross_r = w @ rx                                    # ω × r = −[r×] ω, as rows ωᵀ [r×]
-            p_hat[inertial] += (c_ib @ ra)[inertial]
-            v_hat[inertial] += (c_ib @ w_cross_r[:, :, None])[inertial, :, 0]
-            h[inertial, 0:3, 6:9] = -(c_ib @ rx)[inertial]
-        lat = gps.latency_s
-        if lat > 0.0:
-            a = self._accel
-            p_hat += -v_hat * lat + 0.5 * a * lat * lat
-            v_hat += -a * lat
-            h[:, 0:3, 3:6] -= np.eye(3) * lat
-        resid = np.concatenate([fix.position_enu - p_hat, fix.velocity_enu - v_hat], axis=1)
-        use = np.asarray(fix.valid, dtype=bool) & np.isfinite(resid).all(axis=1)
-        resid[~use] = 0.0
-        self.innovations["gps"].append((fix.t, update(self.x, self.P, resid, h, self._gps_r, use)))
+            self._gps_antenna[0] = xcg - gps.station
+        nis = np.empty(self.n)
+        gps_update(self.x, self.P, self.mode, np.ascontiguousarray(fix.position_enu, dtype=float),
+                   np.ascontiguousarray(fix.velocity_enu, dtype=float),
+                   np.ascontiguousarray(fix.valid, dtype=np.bool_), gyro,
+                   self._gps_antenna, gps.station is not None, float(gps.latency_s), self._accel, self._gps_r, nis)
+        self.innovations["gps"].append((fix.t, nis))
 
     def _baro_update(self, baro: BarometerSample) -> None:
         b = self.barometer
         n = self.n
-        if self._baro_h is None:
+        if self._baro_lagged is None:
             # the sensor's discrete first-order lag, y ← βy + (1 − β)x with β = e^(−Δt/T) at every sample, run on
             # the predicted height; against the current state it is a delay τ = Δt β/(1 − β) of the height
             self._beta = math.exp(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
             self._lag = b.period * self._beta / (1.0 - self._beta)
-            self._baro_h = np.ascontiguousarray(np.broadcast_to(b.observation_matrix(), (n, 1, 15)))
             self._pad_altitude = np.ascontiguousarray(pressure_altitude(self.pad_pressure), dtype=float)
             self._geo_z0 = np.ascontiguousarray(EARTH_RADIUS * self._z0 / (EARTH_RADIUS + self._z0))
-        first = self._baro_lagged is None
-        if first:
+            # the noise and the quantisation of the pressure, Pa² (R = (dh/dp)² of it)
+            self._baro_var = np.ascontiguousarray(np.broadcast_to(
+                np.asarray(b.noise_pa) ** 2 + np.asarray(b.resolution_pa) ** 2 / 12.0, (n,)), dtype=float)
             self._baro_lagged = np.zeros(n)
-            self._baro_resid = np.zeros((n, 1))
-        h = self._baro_h.copy()
+            first = True
+        else:
+            first = False
+        nis = np.empty(n)
         # height above the pad from pressure, zeroed on the pad's average (a constant bias cancels)
-        baro_residual(self.x, self._baro_lagged, first, self._beta, self._lag, EARTH_RADIUS, self._pad_altitude,
-                      self._geo_z0, np.ascontiguousarray(baro.pressure, dtype=float), _T0 / _LAPSE, _P0, _EXPONENT,
-                      h, self._baro_resid)
-        resid = self._baro_resid.copy()
-        r = b.measurement_covariance(baro.pressure)
-        use = np.isfinite(resid[:, 0])
-        resid[~use] = 0.0
-        self.innovations["baro"].append((baro.t, update(self.x, self.P, resid, h, r, use)))
+        baro_update(self.x, self.P, self._baro_lagged, first, self._beta, self._lag, EARTH_RADIUS, self._pad_altitude,
+                    self._geo_z0, np.ascontiguousarray(baro.pressure, dtype=float), self._baro_var, _T0 / _LAPSE, _P0,
+                    _EXPONENT, nis)
+        self.innovations["baro"].append((baro.t, nis))
 
     def _mag_update(self, mag: MagnetometerSample) -> None:
         m = self.magnetometer
