@@ -5,7 +5,8 @@
 rocket: fin_tabs_114in_ekf.yaml
 description: >
   Mass and CG within a few percent, +-2.5 % impulse, +-10 % drag, rail 87 +- 1 deg, 0 to 6 m/s of
-  wind from any direction, and IMU noise, GPS accuracy and GPS dropouts from a part's datasheet range.
+  wind from any direction, IMU noise, GPS accuracy and GPS dropouts from a part's datasheet range, the navigation
+  covariance scale, and the tab servos' limits and lag (the paper's Monte Carlo list).
 samples: 100
 seed: 114
 dispersions:
@@ -22,6 +23,9 @@ dispersions:
     gps_horizontal_accuracy: {uniform: [1.5, 5.0]}   # m
     gps_output_probability: {uniform: [0.7, 1.0]}
     barometer_noise: {uniform: [1.0, 5.0]}       # Pa
-# Not yet in this set: the IMU's noise (accelerometer_noise_scale, gyro_noise_scale; the EKF's process noise
-# does not take one value per flight yet) and the actuator fields (actuator_max_deflection, ...: refused
-# until the fin servos take one value per flight).
+    accelerometer_noise_scale: {uniform: [0.5, 2.0]}  # times the part's VRW
+    gyro_noise_scale: {uniform: [0.5, 2.0]}           # times the part's ARW
+    navigation_covariance_scale: {uniform: [0.8, 1.5]}
+    actuator_max_deflection: {uniform: [8.0, 10.0]}   # deg (10 nominal)
+    actuator_rate_limit: {uniform: [200.0, 300.0]}    # deg/s (300 nominal)
+    actuator_time_constant: {uniform: [0.008, 0.015]} # s (0.01 nominal)

@@ -1,5 +1,6 @@
 """A Monte Carlo of the fin-tab roll example closed on the EKF (rockets/fin_tabs_114in_ekf_montecarlo.yaml):
-mass, motor, pad, wind and sensor dispersions, seeded, the same bit for bit on one worker and on two."""
+mass, motor, pad, wind, sensor, navigation and actuator dispersions, seeded, the same bit for bit on one worker
+and on two."""
 
 from __future__ import annotations
 
@@ -33,12 +34,16 @@ def test_the_fin_tab_monte_carlo_on_the_estimate_is_bit_identical_across_worker_
     cols = one.columns()
     assert list(cols["status"]) == ["ok"] * 6
     # the sensor fields were dispersed: every flight has its own GPS and barometer
-    for name in ("gps_horizontal_accuracy", "gps_output_probability", "barometer_noise", "wind_speed"):
-        assert len(set(np.round(cols[name], 12))) == 6
+    for name in ("gps_horizontal_accuracy", "gps_output_probability", "barometer_noise", "wind_speed",
+                 "accelerometer_noise_scale", "navigation_covariance_scale", "actuator_max_deflection",
+                 "actuator_rate_limit", "actuator_time_constant"):
+        assert len(set(np.round(cols[name], 12))) == 6, name
     # every flight closed its roll loop on its own estimate: the roll rate stays near the rail-exit transient
     # (about 10 °/s on the rail, the open loop spins past 100 °/s), the tabs well inside their 10° limit
     assert np.all(cols["roll.roll_rate_max_dps"] < 20.0)
-    assert np.all((cols["tabs.peak_deflection_deg"] > 0.1) & (cols["tabs.peak_deflection_deg"] < 10.0))
+    # each flight's tabs stay inside its own sampled limit (8° to 10°)
+    assert np.all((cols["tabs.peak_deflection_deg"] > 0.1)
+                  & (cols["tabs.peak_deflection_deg"] <= cols["actuator_max_deflection"] + 1e-9))
     assert np.all(cols["tabs.saturation_time_s"] == 0.0)
     assert np.all(cols["navigation_error.apogee_attitude_error_deg"] < 2.0)
     assert np.all(cols["navigation_error.apogee_position_error_m"] < 10.0)
