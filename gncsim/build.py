@@ -30,7 +30,7 @@ from .flight.plant import Plant
 from .vehicle.geometry import FinSet, Nose, RocketGeometry, Transition
 from .vehicle.mass import MassModel
 from .vehicle.motor import ThrustCurve, load_thrust_curve
-from .vehicle.parachute import Inflation, Parachute
+from .vehicle.parachute import Altimeter, Inflation, Parachute
 
 __all__ = ["AERO_SOURCES", "ATMOSPHERE_MODELS", "build_geometry", "build_aero", "datcom_grid", "build_motor",
            "build_mass", "build_parachutes", "build_gravity", "datcom_tables", "locate_error", "build_environment", "build_model",
@@ -335,7 +335,10 @@ def build_model(loaded: LoadedRocket, cache: dict | None = None) -> FlightModel:
     mass = build_mass(loaded)
     nozzle = c.motor.nozzle_station if c.motor.nozzle_station is not None else geometry.length
     aero = build_aero(loaded, geometry, mass.dry_cg, cache=cache)
-    rocket = Rocket(c.name, geometry, aero, motor, mass, build_parachutes(c), c.motor.ignition_time, nozzle)
+    altimeter = None if c.altimeter is None else Altimeter(c.altimeter.rate_hz, c.altimeter.noise_pa, c.altimeter.lag_s,
+                                                           c.altimeter.apogee_margin_m, c.altimeter.seed)
+    rocket = Rocket(c.name, geometry, aero, motor, mass, build_parachutes(c), c.motor.ignition_time, nozzle,
+                    altimeter)
     environment = build_environment(loaded, geometry, nozzle, cache=cache)
     s = c.simulation
     settings = SimulationSettings(s.dt, s.dt_descent, s.max_time, s.stop == "apogee", s.log_interval)

@@ -25,7 +25,7 @@ from .sensors import NavigationConfig, SensorsConfig
 
 __all__ = [
     "RocketFile", "BodyConfig", "NoseConfig", "TailConfig", "FinSetConfig", "MassState", "MassConfig",
-    "MotorConfig", "ParachuteConfig", "InflationConfig", "GravityConfig", "AltitudeTrigger", "AfterTrigger", "SiteConfig", "RailConfig",
+    "MotorConfig", "ParachuteConfig", "InflationConfig", "AltimeterConfig", "GravityConfig", "AltitudeTrigger", "AfterTrigger", "SiteConfig", "RailConfig",
     "WindConfig", "TurbulenceConfig", "AtmosphereConfig", "EnvironmentConfig", "DragCurveConfig",
     "AeroConfig", "DatcomGridConfig", "SimulationConfig", "UNION_TAGS", "MAX_FLIGHT_STEPS",
 ]
@@ -251,6 +251,19 @@ class ParachuteConfig(_Strict):
         None, description="Canopy inflation and added mass; absent: the drag area steps to its full value at the opening.")
 
 
+class AltimeterConfig(_Strict):
+    """The recovery altimeter whose altitude fires the apogee and altitude triggers (docs/aero.md, Recovery)."""
+
+    rate_hz: Annotated[float, Field(gt=0, le=1000)] = Field(20.0, description="Sampling rate, Hz.")
+    noise_pa: Annotated[float, Field(ge=0, le=1000)] = Field(0.0, description="Standard deviation of the white "
+                                                                              "pressure noise, Pa.")
+    lag_s: Annotated[float, Field(ge=0, le=10)] = Field(0.0, description="Time constant of the first-order lag "
+                                                                         "on the pressure, s (0: none).")
+    apogee_margin_m: Annotated[float, Field(ge=0, le=100)] = Field(
+        1.0, description="Apogee is declared when the altimeter's altitude falls this far below its running maximum, m.")
+    seed: Annotated[Integer, Field(ge=0, le=2**32 - 1)] = Field(0, description="Seed of the pressure noise.")
+
+
 # ======================================================================== environment
 class SiteConfig(_Strict):
     """Launch site."""
@@ -449,6 +462,8 @@ class RocketFile(_Strict):
     mass: MassConfig
     motor: MotorConfig
     parachutes: list[ParachuteConfig] = Field(default_factory=list, max_length=4)
+    altimeter: AltimeterConfig | None = Field(
+        None, description="The altimeter the apogee and altitude triggers fire on (absent: the true state).")
     environment: EnvironmentConfig
     aero: AeroConfig = AeroConfig()
     simulation: SimulationConfig = SimulationConfig()

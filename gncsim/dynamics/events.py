@@ -55,7 +55,8 @@ def detect_event(phase, x, x_new, prm, aux):
         if aux[A_APOGEE] == 0.0 and phase != L.DESCENT and up_velocity(x) > 0.0 and up_velocity(x_new) <= 0.0:
             kind = EVENT_APOGEE
         k_next = int(aux[A_NEXT_CHUTE])
-        if (kind == EVENT_NONE and aux[A_APOGEE] > 0.0 and aux[A_PEND_IDX] < 0.0
+        # with an altimeter, its samples fire the altitude triggers (gncsim.dynamics.altimeter), not this event
+        if (kind == EVENT_NONE and aux[A_APOGEE] > 0.0 and aux[A_PEND_IDX] < 0.0 and prm[L.P_ALTIMETER_RATE] <= 0.0
                 and k_next < int(prm[L.P_N_CHUTES])
                 and int(prm[L.P_CHUTE0 + L.CHUTE_STRIDE * k_next + 1]) == L.TRIGGER_ALTITUDE):
             hv = prm[L.P_CHUTE0 + L.CHUTE_STRIDE * k_next + 2]

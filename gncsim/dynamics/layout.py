@@ -55,6 +55,8 @@ for _k in range(MAX_CHUTES):
 # gravity against height, g(z) = gravity · (1 − gravity_k1 z + gravity_k2 z²) (gncsim.environment.gravity),
 # and the Earth's rotation rate in the launch-site ENU frame (zeros: a non-rotating Earth)
 _PARAMS += ["gravity_k1", "gravity_k2", "earth_rate_e", "earth_rate_n", "earth_rate_u"]
+# the altimeter that fires the apogee and altitude triggers (gncsim.dynamics.altimeter; rate 0: the true state)
+_PARAMS += ["altimeter_rate", "altimeter_noise", "altimeter_lag", "altimeter_seed", "altimeter_margin"]
 
 PARAM_NAMES = tuple(_PARAMS)
 N_PARAMS = len(PARAM_NAMES)
@@ -152,6 +154,11 @@ P_GRAVITY_K2 = 78
 P_EARTH_RATE_E = 79
 P_EARTH_RATE_N = 80
 P_EARTH_RATE_U = 81
+P_ALTIMETER_RATE = 82
+P_ALTIMETER_NOISE = 83
+P_ALTIMETER_LAG = 84
+P_ALTIMETER_SEED = 85
+P_ALTIMETER_MARGIN = 86
 #: First inflation column of parachute 0 (fill time, fill distance, exponent, added-air volume);
 #: parachute k starts INFLATION_STRIDE·k columns later.
 P_INFLATION0 = P_CHUTE0_FILL_TIME

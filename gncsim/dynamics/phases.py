@@ -3,7 +3,8 @@
 Phases (``layout.PHASE_NAMES``): pre-launch → rail → powered → coast →
 descent → landed, or failed. Parachutes open in sequence: each one is armed
 after the previous one opened, fires on its trigger (apogee, altitude or a
-time after arming) and opens after its delay; the first opening switches the
+time after arming; apogee and altitude on the altimeter's altitude when the rocket has one) and opens after
+its delay; the first opening switches the
 flight to the 3-DOF descent of eq. (16).
 """
 
@@ -14,8 +15,9 @@ import math
 from numba import njit
 
 from . import layout as L
-from .bookkeeping import (A_AFTER_T, A_APOGEE, A_CDA, A_CDA0, A_FILL_T, A_NEXT_CHUTE, A_OPEN_IDX, A_OPEN_T,
-                          A_PEND_IDX, A_PEND_T, A_VOL0)
+from .bookkeeping import (A_AFTER_T, A_ALT_APOGEE, A_ALT_LAST_T, A_ALT_NEXT_T, A_APOGEE, A_CDA, A_CDA0, A_FILL_T,
+                          A_NEXT_CHUTE, A_OPEN_IDX, A_OPEN_T, A_PEND_IDX, A_PEND_T, A_VOL0)
+from .altimeter import altimeter_apogee, altimeter_height, altimeter_sample
 from .environment import wind_at
 from .events import EVENT_ALTITUDE, EVENT_APOGEE, EVENT_LANDING, EVENT_RAIL
 from .forces import canopy, next_thrust_breakpoint
@@ -80,6 +82,8 @@ def step_end(t, t_target, phase, prm, aux, motor, t_burn):
         t_next = aux[A_PEND_T]
     if aux[A_AFTER_T] < _INF and t_next > aux[A_AFTER_T]:
         t_next = aux[A_AFTER_T]
+    if prm[L.P_ALTIMETER_RATE] > 0.0 and t < aux[A_ALT_NEXT_T] - 1e-9 and t_next > aux[A_ALT_NEXT_T]:
+        t_next = aux[A_ALT_NEXT_T]
     return t_next
 
 
@@ -105,9 +109,9 @@ def arm_next_chute(t, x, prm, aux, ev):
     value = prm[base + 2]
     fire = False
     if kind == L.TRIGGER_APOGEE:
-        fire = aux[A_APOGEE] > 0.0
+        fire = altimeter_apogee(prm, aux)
     elif kind == L.TRIGGER_ALTITUDE:
-        fire = aux[A_APOGEE] > 0.0 and x[2] - prm[L.P_Z_GROUND] <= value
+        fire = altimeter_apogee(prm, aux) and altimeter_height(x, prm, aux) <= value
     if kind == L.TRIGGER_AFTER and aux[A_AFTER_T] >= _INF:
         aux[A_AFTER_T] = t + value
         if value <= 0.0:
@@ -173,7 +177,7 @@ def transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev, tab):
     """Phase after a step that ended at ``t`` in state ``x`` with event ``kind``; records the events.
 
     Ignition, rail exit, burnout, apogee (and stop at apogee), parachute
-    triggers and openings, the end of a canopy's inflation, landing and the time limit, in that order. ``sp``
+    triggers (with an altimeter, on its sample due at ``t``: :mod:`gncsim.dynamics.altimeter`) and openings, the end of a canopy's inflation, landing and the time limit, in that order. ``sp``
     is the speed at ``t`` and ``mach`` the Mach number there (used at rail
     exit only); ``tab`` the flight's tables (the wind at a parachute opening). Returns ``(phase, logged)`` where ``logged`` says the instant
     must be written to the log.
@@ -203,8 +207,16 @@ def transitions(kind, t, x, phase, sp, mach, t_burn, prm, aux, ev, tab):
         ev[L.E_APOGEE_Y] = x[1]
         if prm[L.P_STOP_AT_APOGEE] > 0.0:
             phase = L.LANDED
-    if kind == EVENT_APOGEE:
+    if kind == EVENT_APOGEE and prm[L.P_ALTIMETER_RATE] <= 0.0:
         arm_next_chute(t, x, prm, aux, ev)
+    armed_before = aux[A_NEXT_CHUTE]
+    if phase != L.LANDED and phase != L.FAILED and altimeter_sample(t, x, prm, aux, ev, tab.atmosphere):
+        arm_next_chute(t, x, prm, aux, ev)  # the altimeter's apogee: arm the first parachute
+    elif (prm[L.P_ALTIMETER_RATE] > 0.0 and aux[A_ALT_LAST_T] == t and aux[A_ALT_APOGEE] > 0.0
+          and aux[A_AFTER_T] >= _INF):
+        arm_next_chute(t, x, prm, aux, ev)  # a new altimeter sample: an armed altitude trigger may fire
+    if aux[A_NEXT_CHUTE] != armed_before:
+        logged = True  # a trigger fired on the altimeter: the instant is a row of the log
     if kind == EVENT_ALTITUDE:
         # the located instant is the trigger, whichever side of the threshold round-off left the state
         _fire_chute(int(aux[A_NEXT_CHUTE]), t, prm, aux, ev)

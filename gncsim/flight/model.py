@@ -21,7 +21,7 @@ from ..environment.wind import WindModel
 from ..vehicle.geometry import RocketGeometry
 from ..vehicle.mass import MassModel
 from ..vehicle.motor import ThrustCurve
-from ..vehicle.parachute import Parachute
+from ..vehicle.parachute import Altimeter, Parachute
 
 __all__ = ["Rail", "Site", "Environment", "Rocket", "SimulationSettings", "FlightModel", "rail_attitude",
            "rail_direction", "rail_angles"]
@@ -131,6 +131,8 @@ class Rocket:
     parachutes: tuple[Parachute, ...] = ()
     ignition_time: float = 0.0
     nozzle_station: float = 0.0
+    #: The altimeter the apogee and altitude triggers fire on (None: the true state).
+    altimeter: Altimeter | None = None
 
     @property
     def fin_angles(self) -> np.ndarray:

@@ -462,6 +462,13 @@ def _entries() -> list[Parameter]:
         Parameter(name="stop_at_apogee", kind="fixed", columns=("stop_at_apogee",),
                   pack=lambda m: (1.0 if m.settings.stop_at_apogee else 0.0,), path=("simulation", "stop"),
                   description="1 to end the flight at apogee, 0 at landing"),
+        Parameter(name="altimeter", kind="fixed",
+                  columns=("altimeter_rate", "altimeter_noise", "altimeter_lag", "altimeter_seed", "altimeter_margin"),
+                  pack=lambda m: ((0.0, 0.0, 0.0, 0.0, 0.0) if m.rocket.altimeter is None
+                                  else m.rocket.altimeter.columns()),
+                  sources=(("altimeter",),), unit="Hz, Pa, s, -, m",
+                  description="rate, pressure noise, lag, seed and apogee margin of the altimeter the parachute "
+                              "triggers fire on (rate 0: the true state)"),
     ]
     for k in range(L.MAX_CHUTES):
         e += [

@@ -25,12 +25,18 @@ from ..aero.tables import AeroTables
 from .model import FlightModel, rail_attitude
 from .parameters import pack_params, row_rail
 
-__all__ = ["Plant", "pack_params"]
+__all__ = ["Plant", "pack_params", "flight_altimeter_seed"]
 
 #: Height above ground covered by the atmosphere and turbulence tables, m.
 TABLE_TOP = 40_000.0
 #: Altitude step of the atmosphere table, m.
 ATMOSPHERE_STEP = 10.0
+
+
+def flight_altimeter_seed(file_seed: int, flight_seed: int) -> float:
+    """The altimeter-noise seed of a flight with its own seed: 53 bits of SeedSequence([file, flight]), as a float."""
+    state = np.random.SeedSequence([int(file_seed), int(flight_seed) & (2**64 - 1)]).generate_state(1, np.uint64)
+    return float(int(state[0]) >> 11)
 
 
 def _f64(a) -> np.ndarray:
@@ -384,6 +390,12 @@ class Plant:
             seed = w.seed if seeds is None else int(seeds[i])
             samples[i] = turbulence_samples(unit, TABLE_TOP, np.random.default_rng(seed))[:n_rows]
         self.turb = T.Turbulence(np.array([0.0, step]), samples)
+        if seeds is not None:
+            # each flight's altimeter noise follows its seed too (a Monte Carlo sample's own noise)
+            for i in range(self.n):
+                alt = self.flight_model(i).rocket.altimeter
+                if alt is not None:
+                    self.params[i, L.P_ALTIMETER_SEED] = flight_altimeter_seed(alt.seed, int(seeds[i]))
 
     def initial_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """States, phases, bookkeeping and events at t = 0 for every flight.

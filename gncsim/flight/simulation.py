@@ -45,6 +45,9 @@ def _rows_needed(plant: Plant, log_interval: float) -> int:
     # ascent at dt, descent at dt_descent; bounded by the time limit
     ascent = min(t_max, 120.0) / step
     descent = t_max / max(log_interval, dtd)
+    rate = float(np.max(p[:, ix("altimeter_rate")]))
+    if rate > 0.0:  # the steps also end at every altimeter sample
+        descent += t_max / max(log_interval, 1.0 / rate)
     return int(ascent + descent) + 64
 
 

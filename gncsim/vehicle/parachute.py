@@ -5,13 +5,42 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Parachute", "Inflation", "TRIGGER_KINDS", "HEMISPHERICAL_CD"]
+__all__ = ["Parachute", "Inflation", "Altimeter", "TRIGGER_KINDS", "HEMISPHERICAL_CD"]
 
 #: Trigger kinds, in the order of :mod:`gncsim.dynamics.layout` (apogee, altitude, after).
 TRIGGER_KINDS = ("apogee", "altitude", "after")
 
 #: Drag coefficient of a hemispherical canopy on its projected area, used for the default inflated radius.
 HEMISPHERICAL_CD = 1.4
+
+
+@dataclass(frozen=True)
+class Altimeter:
+    """The recovery altimeter the apogee and altitude triggers fire on (:mod:`gncsim.dynamics.altimeter`).
+
+    Parameters
+    ----------
+    rate_hz : float
+        Sampling rate, Hz.
+    noise_pa : float
+        Standard deviation of the white pressure noise, Pa.
+    lag_s : float
+        Time constant of the first-order lag on the pressure, s (0: none).
+    apogee_margin_m : float
+        Apogee is declared when the altitude falls this far below its running maximum, m.
+    seed : int
+        Seed of the noise stream.
+    """
+
+    rate_hz: float = 20.0
+    noise_pa: float = 0.0
+    lag_s: float = 0.0
+    apogee_margin_m: float = 1.0
+    seed: int = 0
+
+    def columns(self) -> tuple[float, float, float, float, float]:
+        """The packed columns: rate, noise, lag, seed, apogee margin."""
+        return (self.rate_hz, self.noise_pa, self.lag_s, float(self.seed), self.apogee_margin_m)
 
 
 @dataclass(frozen=True)

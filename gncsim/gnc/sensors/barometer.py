@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from ...environment.atmosphere import G0, R_AIR
+from ...dynamics.altimeter import ISA_EXPONENT, ISA_LAPSE, ISA_P0, ISA_T0, standard_pressure_altitude
 from ...flight.truth import PlantTruth
 from ..messages import BarometerSample
 from . import kernels as K
@@ -28,8 +28,7 @@ from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, per_flight
 
 __all__ = ["Barometer", "pressure_altitude", "pressure_altitude_slope"]
 
-_T0, _LAPSE, _P0 = 288.15, 0.0065, 101_325.0
-_EXPONENT = R_AIR * _LAPSE / G0
+_T0, _LAPSE, _P0, _EXPONENT = ISA_T0, ISA_LAPSE, ISA_P0, ISA_EXPONENT
 
 
 def _scalar(value):
@@ -40,7 +39,7 @@ def _scalar(value):
 
 def pressure_altitude(p) -> np.ndarray:
     """Standard pressure altitude of the pressure ``p``, Pa → m (troposphere formula)."""
-    return (_T0 / _LAPSE) * (1.0 - np.power(np.asarray(p, dtype=float) / _P0, _EXPONENT))
+    return standard_pressure_altitude(np.asarray(p, dtype=float))
 
 
 def pressure_altitude_slope(p) -> np.ndarray:
