@@ -411,9 +411,11 @@ def build_sensing(loaded: LoadedRocket, model: FlightModel, seeds=None) -> list:
     -------
     list of Block
     """
+    c = loaded.config
+    if c.sensors is None and c.navigation is None:
+        return []  # (without importing every block type)
     from .gnc.registry import NAVIGATION, SENSORS
 
-    c = loaded.config
     blocks = []
     if c.sensors is not None:
         s = c.sensors
