@@ -21,19 +21,12 @@ from pathlib import Path
 
 import numpy as np
 
+from gncsim.analysis.aero_characteristics import DRAG_CATEGORIES as BREAKDOWN  # OpenRocket's categories
+
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "aero.md"
 ROCKETS = ("calisto", "ndrt_2020", "bella_lui_2020")
 MACH = np.round(np.arange(0.1, 0.81, 0.1), 2)
-#: OpenRocket-style categories of the breakdown: (label, keys of drag_breakdown summed)
-BREAKDOWN = (
-    ("body friction", ("friction_body",)),
-    ("fin friction", ("friction_fins",)),
-    ("nose pressure", ("nose_pressure",)),
-    ("fin pressure", ("fin_leading_edge", "fin_trailing_edge")),
-    ("boat tail", ("boattail_pressure",)),
-    ("base", ("base",)),
-)
 #: Skin roughness heights of the sensitivity table, m, with OpenRocket's names of the finishes.
 ROUGHNESS = ((0.0, "0 (smooth)"), (2e-6, "2 µm (polished)"), (20e-6, "20 µm (smooth paint)"),
              (60e-6, "60 µm (regular paint, the default)"), (150e-6, "150 µm (unfinished)"))

@@ -10,7 +10,9 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag
+from pydantic import Discriminator, Field, Tag
+
+from .strict import Integer, StrictModel
 
 from .schedule import ScheduleFile
 
@@ -19,13 +21,6 @@ __all__ = ["ActuatorConfig", "ControllerConfig", "CONTROL_TAGS", "FinServoConfig
            "LtiConfig", "ScheduledConfig", "PythonControllerConfig", "TimeEvent", "AltitudeEvent", "event_value"]
 
 
-def _whole_number(v):
-    if isinstance(v, float) and v.is_integer() and abs(v) < 2**63:
-        return int(v)
-    return v
-
-
-Integer = Annotated[int, BeforeValidator(_whole_number)]
 Rate = Annotated[float, Field(gt=0, le=10_000)]
 Coefficient = Annotated[float, Field(ge=-1e9, le=1e9)]
 Matrix = Annotated[list[Annotated[list[Coefficient], Field(min_length=1, max_length=20)]], Field(min_length=1, max_length=20)]
@@ -36,8 +31,7 @@ Signal = Literal["roll_rate", "pitch_rate", "yaw_rate", "roll_angle", "pitch_ang
 Axis = Literal["roll", "pitch", "yaw"]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, strict=True, allow_inf_nan=False)
+_Strict = StrictModel
 
 
 class _Servo(_Strict):

@@ -20,27 +20,21 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+from pydantic import Field
+
+from .strict import Integer, StrictModel
 
 __all__ = ["DesignConfig", "ObjectiveConfig", "PathConstraintsConfig", "GainConfig", "LqrWeightsConfig",
            "PolePlacementConfig",
            "SolverConfig"]
 
 
-def _whole_number(v):
-    if isinstance(v, float) and v.is_integer() and abs(v) < 2**63:
-        return int(v)
-    return v
-
-
-Integer = Annotated[int, BeforeValidator(_whole_number)]
 Weight = Annotated[float, Field(ge=0, le=1e9)]
 Coefficient = Annotated[float, Field(ge=-1e9, le=1e9)]
 Matrix = Annotated[list[Annotated[list[Coefficient], Field(min_length=1, max_length=6)]], Field(min_length=1, max_length=6)]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, strict=True, allow_inf_nan=False)
+_Strict = StrictModel
 
 
 class ObjectiveConfig(_Strict):

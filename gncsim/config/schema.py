@@ -14,9 +14,11 @@ from typing import Annotated, Literal, Union
 
 import math
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag, field_validator, model_validator
+from pydantic import Discriminator, Field, Tag, field_validator, model_validator
 from pydantic.json_schema import SkipJsonSchema
 from pydantic_core import PydanticCustomError
+
+from .strict import Integer, StrictModel
 
 from .control import CONTROL_TAGS, ActuatorConfig, ControllerConfig
 from .design import DesignConfig
@@ -50,19 +52,9 @@ MAX_FLIGHT_STEPS = 1_000_000
 _InertiaValue = Annotated[float, Field(json_schema_extra={"minimum": -1e6, "maximum": 1e6})]
 
 
-def _whole_number(v):
-    """A float with an integral value (4.0) as the integer it is; anything else unchanged for strict checking."""
-    if isinstance(v, float) and v.is_integer() and abs(v) < 2**63:
-        return int(v)
-    return v
 
 
-Integer = Annotated[int, BeforeValidator(_whole_number)]
-"""An integer: an int, or a float with an integral value; never a boolean or text."""
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, strict=True, allow_inf_nan=False)
+_Strict = StrictModel
 
 
 # ======================================================================== body

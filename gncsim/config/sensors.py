@@ -14,7 +14,9 @@ import math
 from typing import Annotated
 
 import numpy as np
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
+from pydantic import BeforeValidator, Field, field_validator, model_validator
+
+from .strict import Integer, StrictModel
 
 __all__ = ["GyroConfig", "AccelerometerConfig", "ImuConfig", "BarometerConfig", "GpsConfig", "MagnetometerConfig",
            "CustomSensorConfig", "SensorsConfig", "NavigationConfig", "MAX_SENSOR_RATE_HZ", "EKF_FIELDS"]
@@ -25,13 +27,7 @@ MAX_SENSOR_RATE_HZ = 10_000.0
 _TYPE_PATTERN = r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$|^[A-Za-z_]\w*$"
 
 
-def _whole_number(v):
-    if isinstance(v, float) and v.is_integer() and abs(v) < 2**63:
-        return int(v)
-    return v
-
-
-_Integer = Annotated[int, BeforeValidator(_whole_number)]
+_Integer = Integer
 _Rate = Annotated[float, Field(gt=0, le=MAX_SENSOR_RATE_HZ)]
 _Scale = Annotated[float, Field(ge=-0.5, le=0.5)]
 _Noise = Annotated[float, Field(ge=0, le=1e6)]
@@ -43,8 +39,7 @@ def _triple(description: str, default=(0.0, 0.0, 0.0)):
     return Field(list(default), min_length=3, max_length=3, description=description)
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True, strict=True, allow_inf_nan=False)
+_Strict = StrictModel
 
 
 class GyroConfig(_Strict):

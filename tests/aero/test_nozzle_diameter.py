@@ -16,7 +16,7 @@ from gncsim.cli import app
 
 ROCKETS = Path(__file__).resolve().parents[2] / "rockets"
 
-#: rocket file -> RocketPy's nozzle exit radius of its acceptance case (/work/shared/data/rocketpy/FLIGHTS.md)
+#: rocket file -> RocketPy's nozzle exit radius of its acceptance case (../shared/data/rocketpy/FLIGHTS.md)
 NOZZLE_RADIUS = {"calisto.yaml": 0.033, "ndrt_2020.yaml": 0.02475, "bella_lui_2020.yaml": 0.04445}
 
 
