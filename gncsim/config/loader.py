@@ -301,7 +301,7 @@ def validate_rocket_data(data: object, lines: dict, path: Path | str = "<rocket>
         config = RocketFile.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        loc = pydantic_location(err["loc"])
+        loc = pydantic_location(err["loc"], data)
         msg = pydantic_message(err)
         more = len(exc.errors()) - 1
         if more > 0:
@@ -310,10 +310,40 @@ def validate_rocket_data(data: object, lines: dict, path: Path | str = "<rocket>
     return LoadedRocket(config, path, lines)
 
 
-def pydantic_location(loc) -> tuple:
-    """The field path of a pydantic error location, without the names of union members and validators."""
-    return tuple(p for p in loc if not (isinstance(p, str) and (p.startswith("function-") or p in UNION_TAGS or p in (
-        "list[float]", "list[list[float]]"))))
+def pydantic_location(loc, data: object = None) -> tuple:
+    """The field path of a pydantic error location, without the names of union members and validators.
+
+    pydantic puts the tag of a tagged-union member (``lqr``, ``scheduled``, ...) and the name of a
+    validator into an error's location, between real keys. With ``data`` (what was validated), the
+    location is walked through it, so an element is kept exactly when it is a key or an index of
+    the data at that depth: a field that happens to be named like a union tag (``python:``) keeps
+    its place in the path. Below the data (a key that is missing), and without ``data``, the known
+    union tags and validator names are dropped.
+    """
+    out = []
+    node = data
+    walking = data is not None
+    for p in loc:
+        if walking:
+            if isinstance(node, dict) and p in node:
+                out.append(p)
+                node = node[p]
+                continue
+            if isinstance(node, list) and isinstance(p, int) and not isinstance(p, bool) and 0 <= p < len(node):
+                out.append(p)
+                node = node[p]
+                continue
+            if isinstance(node, (dict, list)) and isinstance(p, str) and _is_union_member(p):
+                continue
+            walking = False
+        if not (isinstance(p, str) and _is_union_member(p)):
+            out.append(p)
+    return tuple(out)
+
+
+def _is_union_member(p: str) -> bool:
+    """Whether a location element is the name of a union member or a validator, not a key."""
+    return p.startswith("function-") or p in UNION_TAGS or p in ("list[float]", "list[list[float]]")
 
 
 def pydantic_message(err: dict) -> str:

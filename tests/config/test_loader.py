@@ -153,3 +153,38 @@ def test_a_bad_gravity_names_its_field(write_rocket, rocket_text, gravity, field
 def test_constant_gravity_in_every_form(write_rocket, rocket_text, gravity, g0):
     env = load_model(write_rocket(rocket_text.replace("  gravity: 9.79133\n", f"  gravity: {gravity}\n"))).environment
     assert (env.gravity, env.gravity_k1, env.gravity_k2, env.earth_rate) == (g0, 0.0, 0.0, (0.0, 0.0, 0.0))
+
+
+@pytest.mark.parametrize("tag", __import__("gncsim.config.schema", fromlist=["UNION_TAGS"]).UNION_TAGS)
+def test_a_key_named_like_a_union_tag_keeps_its_place_in_the_path(tag):
+    from gncsim.config.loader import pydantic_location
+
+    # pydantic's location of an error in a tagged-union member: section, member tag, field.
+    data = {"section": {tag: "bad value"}}
+    assert pydantic_location(("section", tag, tag), data) == ("section", tag)
+    # the member tag alone (no such key in the data) is dropped, at any depth
+    assert pydantic_location(("section", tag, "other"), {"section": {"other": 1}}) == ("section", "other")
+    assert pydantic_location(("items", 0, tag, "x"), {"items": [{"x": 1}]}) == ("items", 0, "x")
+    # below the data (a missing key), tags are still dropped and keys kept
+    assert pydantic_location(("section", tag, "missing"), {"section": {}}) == ("section", "missing")
+
+
+@pytest.mark.parametrize("rocket, old, new, field", [
+    ("fin_tabs_114in.yaml", "    roll: [0.5, 0.05]", "    python: 'not a path'\n    roll: [0.5, 0.05]",
+     "design.gains.python"),
+    ("fin_tabs_114in.yaml", "controller:\n  type: pid\n", "controller:\n  type: python\n  python: 'not a path'\n",
+     "controller.python"),
+])
+def test_a_field_named_python_is_named_in_the_error(tmp_path, rocket, old, new, field):
+    from pathlib import Path
+
+    src = Path(__file__).resolve().parents[2] / "rockets"
+    text = (src / rocket).read_text()
+    assert old in text
+    text = text.replace(old, new, 1)
+    (tmp_path / "data").symlink_to(src / "data")
+    path = tmp_path / rocket
+    path.write_text(text)
+    e = _error(path)
+    assert e.field == field and "not a path" in e.message
+    assert e.line == _line_of(text, "'not a path'")

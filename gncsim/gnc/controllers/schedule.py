@@ -119,7 +119,7 @@ def schedule_from_data(data, lines: dict | None = None, file=None, prefix: tuple
         doc = ScheduleFile.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        raise _error(pydantic_message(err), file, lines, prefix + tuple(pydantic_location(err["loc"]))) from None
+        raise _error(pydantic_message(err), file, lines, prefix + tuple(pydantic_location(err["loc"], data))) from None
     n, m = len(doc.states), len(doc.axes)
     if len(set(doc.states)) != n:
         raise _error("a state signal is listed twice", file, lines, prefix + ("states",))
