@@ -659,15 +659,15 @@ def build_flight_software(loaded: LoadedRocket, model: FlightModel, seeds=None):
     -------
     FlightSoftware or None
     """
+    sensing = build_sensing(loaded, model, seeds)
+    control = build_control(loaded, model)
+    blocks = sensing + control
+    if not blocks:  # before the flight-software packages are imported (they import numba)
+        return None
     from .gnc.blocks import TruthNavigation
     from .gnc.messages import NavEstimate
     from .gnc.software import FlightSoftware, WiringError
 
-    sensing = build_sensing(loaded, model, seeds)
-    control = build_control(loaded, model)
-    blocks = sensing + control
-    if not blocks:
-        return None
     if control and not any(issubclass(m, NavEstimate) for b in blocks for m in b.outputs.values()):
         blocks.append(TruthNavigation("navigation", max(b.rate_hz for b in blocks)))
     c = loaded.config

@@ -62,8 +62,11 @@ def fly(
     except GncsimInputError as exc:
         _fail_input(exc)
     from .build import build_plant
-    from .flight.simulation import simulate
 
+    if software is None:  # no flight software: the plant compiled ahead of time, numba not imported
+        from .flight.passive import fly_passive as simulate
+    else:
+        from .flight.simulation import simulate
     controlled = software is not None and loaded.config.controller is not None
     if plots and controlled:  # command against actual: from the actuators' recorded states
         software.record = True

@@ -2,10 +2,11 @@
 
 ``gncsim fly FILE --json --no-log`` writes nothing and prints JSON, so the
 writers (pyarrow), plotting (matplotlib), the terminal tables (rich), the
-distributed runner (dask), the weather readers (xarray) and the measured-log
-comparison must not load; scipy is not checked because numba imports
-``scipy.linalg`` itself to find a BLAS. The process's JSON must equal the
-in-process summary of the same flight (start-up work must not change results).
+distributed runner (dask), the weather readers (xarray), the measured-log
+comparison and the flight software must not load; with a C compiler, the plant
+compiled ahead of time flies it, so neither numba nor the ``scipy.linalg`` that
+numba loads is imported (:mod:`gncsim.dynamics.aot`). The process's JSON must
+equal the in-process summary of the same flight (start-up work must not change results).
 """
 
 from __future__ import annotations
@@ -39,7 +40,10 @@ sys.exit(code)
 NOT_NEEDED = ["pyarrow", "matplotlib", "rich", "dask", "distributed", "xarray", "pandas", "jinja2",
               "gncsim.analysis.compare", "gncsim.analysis.measured_log", "gncsim.analysis.plots",
               "gncsim.analysis.report", "gncsim.environment.weather", "gncsim.dispersion", "gncsim.report",
-              "gncsim.openrocket", "gncsim.provenance"]
+              "gncsim.openrocket", "gncsim.provenance", "gncsim.gnc", "gncsim.flight.truth",
+              "gncsim.flight.simulation"]
+#: What the plant compiled ahead of time spares it (numba's JIT needs them).
+NOT_NEEDED_WITH_AOT = ["numba", "llvmlite", "scipy"]
 
 
 def run_cli(args, cwd):
@@ -61,6 +65,17 @@ def fly_json(tmp_path_factory):
 
 @pytest.mark.parametrize("name", NOT_NEEDED)
 def test_fly_json_no_log_does_not_load(fly_json, name):
+    _, _, modules = fly_json
+    loaded = sorted(m for m in modules if m == name or m.startswith(name + "."))
+    assert not loaded, f"`fly --json --no-log` loaded {loaded}"
+
+
+@pytest.mark.parametrize("name", NOT_NEEDED_WITH_AOT)
+def test_fly_json_no_log_with_the_compiled_plant_does_not_load(fly_json, name):
+    from gncsim.dynamics import aot
+
+    if aot._c_compiler() is None:
+        pytest.skip("no C compiler: the flight takes numba's JIT")
     _, _, modules = fly_json
     loaded = sorted(m for m in modules if m == name or m.startswith(name + "."))
     assert not loaded, f"`fly --json --no-log` loaded {loaded}"

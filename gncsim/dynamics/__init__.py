@@ -1,6 +1,6 @@
-"""Frames and quaternions, equations of motion, RK4 and the compiled batch kernels."""
+"""Frames and quaternions, equations of motion, RK4 and the compiled batch kernels.
 
-from .cache import install as _install_cache
-
-# before any compiled function of the package is defined: their caches are keyed on all its sources
-_install_cache()
+Importing the package imports no numba: the compiled modules take ``njit`` from
+:mod:`gncsim.dynamics.jit`, which first keys their caches on all the package's sources
+(:mod:`gncsim.dynamics.cache`).
+"""

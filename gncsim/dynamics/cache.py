@@ -8,7 +8,8 @@ functions from the other modules of this package, so an edit of, say, ``forces.p
 :data:`COMPILED_SOURCES`, keeps numba's choice of cache directory but stamps every entry with the
 digest of all of them (:func:`sources_digest`): any edit of any of them recompiles everything.
 
-It is installed when :mod:`gncsim.dynamics` is imported, before any compiled function is defined.
+It is installed by :mod:`gncsim.dynamics.jit`, which every compiled module of the package takes ``njit``
+from, so before any compiled function is defined.
 If numba's private cache interface changes, :func:`install` returns False and numba keeps its own
 per-file key (the package still works; an edit then needs the cache cleared by hand).
 """
@@ -22,8 +23,10 @@ from pathlib import Path
 __all__ = ["COMPILED_SOURCES", "sources_digest", "install"]
 
 _PACKAGE = Path(__file__).resolve().parent
-#: Every source file of compiled code that inlines this package's functions: the stamp of all their caches.
-COMPILED_SOURCES = tuple(sorted(_PACKAGE.glob("*.py"))) + (_PACKAGE.parent / "flight" / "truth.py",)
+#: Every source file of compiled code that inlines this package's functions: the stamp of all their caches
+#: (``aot.py``, which only finds and loads the ahead-of-time compiled module, compiles nothing).
+COMPILED_SOURCES = tuple(sorted(p for p in _PACKAGE.glob("*.py") if p.name != "aot.py")) + (
+    _PACKAGE.parent / "flight" / "truth.py",)
 
 
 def _stat_key() -> tuple:

@@ -8,7 +8,7 @@ reported values do not move with the step size.
 
 from __future__ import annotations
 
-from numba import njit
+from .jit import njit
 
 from . import layout as L
 from .bookkeeping import A_APOGEE, A_LIFTOFF, A_NEXT_CHUTE, A_PEND_IDX, A_RX, A_RY, A_RZ

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from .jit import njit
 
 from . import layout as L
 from .bookkeeping import A_CDA, A_CDA0, A_FILL_T, A_OPEN_IDX, A_OPEN_T, A_VOL0

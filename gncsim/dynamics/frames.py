@@ -6,10 +6,8 @@ q_IB is scalar first.
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
-from numba import njit
+from .jit import njit
+from .quaternion import quat_from_dcm_bi
 
 __all__ = ["dcm_bi", "dcm_bi_tuple", "quat_from_dcm_bi", "body_to_inertial", "inertial_to_body", "body_to_inertial_t",
            "inertial_to_body_t", "up_velocity", "quaternion_rate"]
@@ -89,27 +87,3 @@ def quaternion_rate(q0, q1, q2, q3, wx, wy, wz):
             0.5 * (wx * q0 + wz * q2 - wy * q3),
             0.5 * (wy * q0 - wz * q1 + wx * q3),
             0.5 * (wz * q0 + wy * q1 - wx * q2))
-
-
-def quat_from_dcm_bi(c: np.ndarray) -> np.ndarray:
-    """Quaternion q_IB (scalar first) whose eq. (6) matrix is ``c`` (Shepperd's method)."""
-    r = np.asarray(c, dtype=float).T  # body -> inertial
-    tr = np.trace(r)
-    cands = np.array([tr, r[0, 0], r[1, 1], r[2, 2]])
-    k = int(np.argmax(cands))
-    if k == 0:
-        q0 = 0.5 * math.sqrt(1.0 + tr)
-        q = [q0, (r[2, 1] - r[1, 2]) / (4 * q0), (r[0, 2] - r[2, 0]) / (4 * q0), (r[1, 0] - r[0, 1]) / (4 * q0)]
-    elif k == 1:
-        q1 = 0.5 * math.sqrt(1.0 + 2 * r[0, 0] - tr)
-        q = [(r[2, 1] - r[1, 2]) / (4 * q1), q1, (r[0, 1] + r[1, 0]) / (4 * q1), (r[0, 2] + r[2, 0]) / (4 * q1)]
-    elif k == 2:
-        q2 = 0.5 * math.sqrt(1.0 + 2 * r[1, 1] - tr)
-        q = [(r[0, 2] - r[2, 0]) / (4 * q2), (r[0, 1] + r[1, 0]) / (4 * q2), q2, (r[1, 2] + r[2, 1]) / (4 * q2)]
-    else:
-        q3 = 0.5 * math.sqrt(1.0 + 2 * r[2, 2] - tr)
-        q = [(r[1, 0] - r[0, 1]) / (4 * q3), (r[0, 2] + r[2, 0]) / (4 * q3), (r[1, 2] + r[2, 1]) / (4 * q3), q3]
-    q = np.array(q)
-    if q[0] < 0:
-        q = -q
-    return q / np.linalg.norm(q)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from numba import njit
+from .jit import njit
 
 __all__ = ["interp1", "interp2", "bracket", "bracket_near", "grid_bracket", "lerp1", "lerp2", "uniform_bracket"]
 

@@ -22,7 +22,7 @@ nose. This module also re-exports the pieces other code and tests use.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from .jit import njit
 
 from . import layout as L
 from .bookkeeping import (A_AFTER_T, A_APOGEE, A_CDA, A_DONE, A_LAST_LOG, A_LIFTOFF, A_NEXT_CHUTE, A_PEND_IDX,
@@ -38,7 +38,7 @@ from .motion import (D_A, D_AIRSPEED, D_ALPHA, D_AX, D_AY, D_AZ, D_FAX, D_FAY, D
                      rk4_step_work)
 from .phases import FAILURE_STALLED, check_failure, max_steps, step_end, transitions
 from .record import log_row, update_maxima
-from .tables import flight_tables
+from .flight_view import flight_tables
 
 __all__ = [
     "advance", "derivatives", "rk4_step", "interp1", "interp2", "dcm_bi", "quat_from_dcm_bi", "mass_properties",

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from .jit import njit
 
 from . import layout as L
 from .bookkeeping import (A_AFTER_T, A_ALT_APOGEE, A_ALT_LAST_T, A_ALT_NEXT_T, A_APOGEE, A_CDA, A_CDA0, A_FILL_T,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from .jit import njit
 
 from . import layout as L
 from .bookkeeping import A_OPEN_IDX

@@ -33,11 +33,9 @@ Per-flight bundles
 
 from __future__ import annotations
 
-import math
 from collections import namedtuple
 
-import numpy as np
-from numba import njit
+from ..lazy_exports import lazy_exports
 
 __all__ = [
     "AeroStack", "AeroSet", "FinLayout", "FlightFins", "MotorCurve", "AtmosphereTable", "Turbulence",
@@ -66,21 +64,4 @@ PlantTables = namedtuple("PlantTables", "aero aero_index fins motor atmosphere t
 #: ``turb_grid (2,)`` and ``turb_row (nh, 3)``.
 FlightTables = namedtuple("FlightTables", "aero fins motor atmosphere turb_grid turb_row")
 
-
-@njit(cache=True)
-def flight_tables(tables, i):
-    """The :class:`FlightTables` of flight ``i`` of a :class:`PlantTables` batch."""
-    a = tables.aero
-    g = tables.aero_index[i]
-    aero = AeroSet(a.mach, a.alpha, a.body_cn[g], a.body_xcp[g], a.fin_cn[g], a.fin_xcp[g], a.fin_rcp[g],
-                   a.ca_off[g], a.ca_on[g], a.body_cmq[g])
-    f = tables.fins
-    nf = f.theta.shape[0]
-    cos_theta = np.empty(nf)
-    sin_theta = np.empty(nf)
-    for j in range(nf):
-        cos_theta[j] = math.cos(f.theta[j])
-        sin_theta[j] = math.sin(f.theta[j])
-    fins = FlightFins(f.fin_set, f.theta, f.cant[i], cos_theta, sin_theta)
-    tu = tables.turbulence
-    return FlightTables(aero, fins, tables.motor, tables.atmosphere, tu.grid, tu.samples[i])
+__getattr__, __dir__ = lazy_exports(__name__.rpartition(".")[0], {"flight_tables": "flight_view"}, globals())

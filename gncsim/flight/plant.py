@@ -17,9 +17,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..dynamics import kernel as K
+from ..dynamics import bookkeeping as B
 from ..dynamics import layout as L
 from ..dynamics import tables as T
+from ..dynamics.quaternion import quat_from_dcm_bi
 from ..environment.wind import turbulence_samples
 from ..aero.tables import AeroTables
 from .model import FlightModel, rail_attitude
@@ -410,20 +411,20 @@ class Plant:
             prm = self.params[i]
             c = rail_attitude(row_rail(prm))
             states[i, 0:3] = (0.0, 0.0, prm[ix("z_ground")])
-            states[i, 6:10] = K.quat_from_dcm_bi(c)
+            states[i, 6:10] = quat_from_dcm_bi(c)
             states[i, 13] = prm[ix("m_wet")]
             # at rest on the rotating Earth: the inertial body rate is the Earth's (zero without earth_rotation)
             states[i, 10:13] = c @ prm[[ix("earth_rate_e"), ix("earth_rate_n"), ix("earth_rate_u")]]
         phases = np.full(n, L.PRELAUNCH, dtype=np.int64)
-        aux = np.zeros((n, K.N_AUX))
-        aux[:, K.A_NEXT_CHUTE] = 0.0
-        aux[:, K.A_PEND_IDX] = -1.0
-        aux[:, K.A_PEND_T] = np.inf
-        aux[:, K.A_AFTER_T] = 1e300
-        aux[:, K.A_RX:K.A_RZ + 1] = states[:, 0:3]
-        aux[:, K.A_LAST_LOG] = -np.inf
-        aux[:, K.A_LIFTOFF] = np.nan
-        aux[:, K.A_OPEN_IDX] = -1.0
+        aux = np.zeros((n, B.N_AUX))
+        aux[:, B.A_NEXT_CHUTE] = 0.0
+        aux[:, B.A_PEND_IDX] = -1.0
+        aux[:, B.A_PEND_T] = np.inf
+        aux[:, B.A_AFTER_T] = 1e300
+        aux[:, B.A_RX:B.A_RZ + 1] = states[:, 0:3]
+        aux[:, B.A_LAST_LOG] = -np.inf
+        aux[:, B.A_LIFTOFF] = np.nan
+        aux[:, B.A_OPEN_IDX] = -1.0
         events = np.full((n, L.N_EVENTS), np.nan)
         events[:, L.E_FAILURE] = 0.0
         return states, phases, aux, events

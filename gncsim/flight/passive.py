@@ -1,0 +1,75 @@
+"""A batch without flight software flown in one call of the plant compiled ahead of time (numba not imported).
+
+:func:`fly_passive` does what :func:`gncsim.flight.simulation.simulate` does when there is no flight
+software (one :func:`gncsim.dynamics.kernel.advance` call from ignition to the end, zero plant
+inputs), with the same buffers and the same result, bit for bit; the call goes to the extension
+module of :mod:`gncsim.dynamics.aot` when it can be had, so ``gncsim fly`` of such a rocket imports
+neither numba nor the flight-software packages. Without the module it is numba's JIT, as in
+``simulate``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..dynamics import layout as L
+from ..dynamics.aot import advance_function
+from .log import BatchResult
+from .plant import Plant
+
+__all__ = ["rows_needed", "fly_passive"]
+
+
+def rows_needed(plant: Plant, log_interval: float) -> int:
+    """Rows of the log buffer a flight of ``plant`` can fill (the bound ``simulate`` allocates)."""
+    ix = L.param_index
+    p = plant.params
+    dt = max(float(np.min(p[:, ix("dt")])), 1e-4)
+    dtd = max(float(np.min(p[:, ix("dt_descent")])), dt)
+    t_max = float(np.max(p[:, ix("t_max")]))
+    step = max(log_interval, dt)
+    # ascent at dt, descent at dt_descent; bounded by the time limit
+    ascent = min(t_max, 120.0) / step
+    descent = t_max / max(log_interval, dtd)
+    rate = float(np.max(p[:, ix("altimeter_rate")]))
+    if rate > 0.0:  # the steps also end at every altimeter sample
+        descent += t_max / max(log_interval, 1.0 / rate)
+    return int(ascent + descent) + 64
+
+
+def fly_passive(plant: Plant, software=None, *, log: bool = True, log_interval: float | None = None,
+                t_end: float | None = None) -> BatchResult:
+    """Fly every flight of ``plant``, without flight software, from ignition to landing.
+
+    Parameters
+    ----------
+    plant : Plant
+        The batch to fly.
+    software : None
+        Must be None (the parameter keeps :func:`~gncsim.flight.simulation.simulate`'s signature).
+    log : bool
+        Keep the time history.
+    log_interval : float, optional
+        Minimum time between log rows, s. Default: the model's setting.
+    t_end : float, optional
+        Stop every flight at this time even if it has not landed.
+
+    Returns
+    -------
+    BatchResult
+        Events, summaries and (if ``log``) the time history of every flight.
+    """
+    if software is not None:
+        raise ValueError("fly_passive flies without flight software; use gncsim.flight.simulation.simulate")
+    states, phases, aux, events = plant.initial_state()
+    n = plant.n
+    if log_interval is None:
+        log_interval = plant.model.settings.log_interval
+    rows = rows_needed(plant, log_interval) if log else 0
+    logbuf = np.zeros((n, rows, L.N_LOG))
+    log_n = np.zeros(n, dtype=np.int64)
+    t_stop = float(np.max(plant.params[:, L.param_index("t_max")])) if t_end is None else float(t_end)
+    args = (t_stop, states, phases, aux, events, plant.params, plant.tables, np.zeros((n, max(plant.n_fins, 1))),
+            np.zeros((n, 6)), logbuf, log_n, float(log_interval))
+    advance_function(args)(*args)
+    return BatchResult(plant=plant, states=states, phases=phases, events=events, log=logbuf, log_rows=log_n)
