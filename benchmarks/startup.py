@@ -67,8 +67,9 @@ def env_for(root: Path, **extra) -> dict:
 
 
 def run(cmd, env) -> tuple[float, subprocess.CompletedProcess]:
+    """Time ``cmd`` in the checkout its ``PYTHONPATH`` names (``python -m`` puts the working folder first)."""
     t0 = time.perf_counter()
-    done = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=ROOT)
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=env.get("PYTHONPATH", ROOT))
     dt = time.perf_counter() - t0
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(map(str, cmd))} failed: {done.stderr[-2000:]}")
@@ -114,7 +115,7 @@ def main() -> None:
     print(f"load average {os.getloadavg()[0]:.1f} at the end")
     for name, env in variants.items():
         done = subprocess.run([py, "-c", PROBE.format(rocket=str(ROCKET), heavy=HEAVY)], env=env,
-                              capture_output=True, text=True, cwd=ROOT)
+                              capture_output=True, text=True, cwd=env["PYTHONPATH"])
         line = [ln for ln in done.stderr.splitlines() if ln.startswith("PROBE ")]
         probe = json.loads(line[-1][6:]) if line else {"loaded": "?", "heavy": "?", "compiled": "?"}
         how = (f"the plant compiled ahead of time ({', '.join(probe['compiled'])})" if probe.get("compiled")
