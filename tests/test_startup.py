@@ -72,10 +72,12 @@ def test_fly_json_no_log_does_not_load(fly_json, name):
 
 @pytest.mark.parametrize("name", NOT_NEEDED_WITH_AOT)
 def test_fly_json_no_log_with_the_compiled_plant_does_not_load(fly_json, name):
+    import importlib.util
+
     from gncsim.dynamics import aot
 
-    if aot._c_compiler() is None:
-        pytest.skip("no C compiler: the flight takes numba's JIT")
+    if aot._c_compiler() is None or importlib.util.find_spec("setuptools") is None:
+        pytest.skip("no C compiler or no setuptools: the flight takes numba's JIT")
     _, _, modules = fly_json
     loaded = sorted(m for m in modules if m == name or m.startswith(name + "."))
     assert not loaded, f"`fly --json --no-log` loaded {loaded}"

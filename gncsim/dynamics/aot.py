@@ -22,9 +22,9 @@ the user's cache, as numba chooses), or ``GNCSIM_AOT_DIR``. Flights then load it
 
 Fallback. When the module cannot be had (no C compiler, no setuptools, a failed build, arguments of
 another layout), :func:`advance_function` returns the JIT-compiled :func:`~gncsim.dynamics.kernel.advance`
-(the same results, numba's start-up paid). A failed build is said once on stderr and recorded
-beside the module (``<name>.failed``), so later runs go straight to the JIT without trying again
-until the key changes. ``GNCSIM_AOT=0`` always takes the JIT.
+(the same results, numba's start-up paid). A failed build (or a module that does not load) is said once on
+stderr and recorded beside the module (``<name>.failed``), so later runs go straight to the JIT
+without trying again until the key changes or the record is deleted. ``GNCSIM_AOT=0`` always takes the JIT.
 """
 
 from __future__ import annotations
@@ -175,9 +175,14 @@ def advance_function(args, directory: Path | None = None) -> Callable:
         try:
             fn = _load_or_build(spec, name, folder)
         except AotUnavailable as exc:
+            failed = folder / (name + ".failed")
+            try:  # said once: later flights go straight to the JIT
+                failed.write_text(str(exc) + "\n")
+                again = f"delete {failed} to try again"
+            except OSError:
+                again = f"{ENV_SWITCH}=0 skips the attempt"
             sys.stderr.write(f"gncsim: the plant could not be compiled ahead of time ({exc}); flying with "
-                             "numba's JIT instead (same results, slower start-up). This is said once; "
-                             f"{ENV_SWITCH}=0 skips the attempt.\n")
+                             f"numba's JIT instead (same results, slower start-up); {again}.\n")
             fn = None
         if fn is not None:
             _loaded[key] = fn
@@ -188,13 +193,13 @@ def advance_function(args, directory: Path | None = None) -> Callable:
 
 
 def _load_or_build(spec: list, name: str, folder: Path) -> Callable | None:
-    """The module's ``advance``; None when an earlier build failed; AotUnavailable when this one fails."""
+    """The module's ``advance``; None when an earlier attempt failed; AotUnavailable when this one fails."""
     target = folder / (name + _SUFFIX)
     failed = folder / (name + ".failed")
-    if target.exists():
-        return _load(name, target)
     if failed.exists():
         return None
+    if target.exists():
+        return _load(name, target)
     if not _writable(folder):
         raise AotUnavailable(f"its folder {folder} is not writable")
     with _BuildLock(folder / (name + ".lock")):
@@ -202,14 +207,7 @@ def _load_or_build(spec: list, name: str, folder: Path) -> Callable | None:
             return _load(name, target)
         if failed.exists():
             return None
-        try:
-            build_module(spec, name, folder)
-        except AotUnavailable as exc:
-            try:
-                failed.write_text(str(exc) + "\n")
-            except OSError:
-                pass
-            raise
+        build_module(spec, name, folder)
     _remove_stale(folder, name)
     return _load(name, target)
 

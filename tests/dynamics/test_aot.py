@@ -3,6 +3,7 @@ falls back to the JIT, saying so once, whenever it cannot be had."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import shutil
@@ -26,6 +27,8 @@ ROCKETS = ROOT / "rockets"
 #: Passive flights of different physics: ISA and no wind; ERA5 weather; fins with cant and tabs; a gimbal.
 FLIGHTS = ["calisto", "ndrt_2020", "bella_lui_2020", "fin_tabs_114in"]
 COMPILER = aot._c_compiler() is not None
+#: What a build needs besides the compiler (numba.pycc builds with setuptools).
+BUILDABLE = COMPILER and importlib.util.find_spec("setuptools") is not None
 
 
 def _arguments(plant):
@@ -166,15 +169,16 @@ FAILURES = {
 @pytest.mark.parametrize("failure", list(FAILURES))
 def test_a_failed_build_falls_back_to_the_jit_and_says_so_once(failure, tmp_path, monkeypatch, capsys, calisto_plant):
     make, reason = FAILURES[failure]
-    if failure != "no C compiler" and not COMPILER:
-        pytest.skip("no C compiler: the build stops before the step this case breaks")
+    needs = {"no C compiler": True, "no setuptools": COMPILER}.get(failure, BUILDABLE)
+    if not needs:
+        pytest.skip("no C compiler or no setuptools: the build stops before the step this case breaks")
     make(monkeypatch, tmp_path)
     args = _arguments(calisto_plant)
     assert aot.advance_function(args, directory=tmp_path) is K.advance
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "could not be compiled ahead of time" in err and reason in err
-    assert "JIT" in err and aot.ENV_SWITCH in err
     name = aot.module_name(aot.argument_spec(args))
+    assert "JIT" in err and f"delete {tmp_path / (name + '.failed')} to try again" in err
     assert reason in (tmp_path / (name + ".failed")).read_text()
     assert not list(tmp_path.glob("*.so")) and not [p for p in tmp_path.iterdir() if p.is_dir()]
     # said once: the next flight goes straight to the JIT
@@ -186,7 +190,19 @@ def test_an_unwritable_folder_falls_back_to_the_jit(tmp_path, capsys, calisto_pl
     blocker = tmp_path / "a-file"
     blocker.write_text("not a folder\n")
     assert aot.advance_function(_arguments(calisto_plant), directory=blocker / "modules") is K.advance
-    assert "not writable" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "not writable" in err and f"{aot.ENV_SWITCH}=0 skips the attempt" in err
+
+
+def test_a_module_that_does_not_load_falls_back_to_the_jit_once(tmp_path, capsys, calisto_plant):
+    args = _arguments(calisto_plant)
+    name = aot.module_name(aot.argument_spec(args))
+    (tmp_path / (name + aot._SUFFIX)).write_bytes(b"not a shared object")
+    assert aot.advance_function(args, directory=tmp_path) is K.advance
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "does not load" in err
+    assert aot.advance_function(args, directory=tmp_path) is K.advance
+    assert capsys.readouterr().err == ""
 
 
 def test_arguments_of_another_layout_take_the_jit_silently(tmp_path, capsys, calisto_plant):
@@ -223,8 +239,8 @@ def test_fly_passive_refuses_flight_software(calisto_plant):
 @pytest.fixture(scope="module")
 def built(tmp_path_factory, calisto_plant):
     """A folder holding the module for Calisto's argument types, built once."""
-    if not COMPILER:
-        pytest.skip("no C compiler")
+    if not BUILDABLE:
+        pytest.skip("no C compiler or no setuptools: the module cannot be built here")
     folder = tmp_path_factory.mktemp("aot")
     aot._loaded.clear()
     fn = aot.advance_function(_arguments(calisto_plant), directory=folder)
@@ -292,8 +308,8 @@ def _fly_json(env_extra, cwd):
 
 @pytest.mark.slow
 def test_two_processes_building_at_once_build_one_module_and_fly_alike(tmp_path):
-    if not COMPILER:
-        pytest.skip("no C compiler")
+    if not BUILDABLE:
+        pytest.skip("no C compiler or no setuptools: the module cannot be built here")
     folder = tmp_path / "modules"
     procs = [_fly_json({aot.ENV_DIR: str(folder)}, tmp_path) for _ in range(2)]
     outs = [p.communicate(timeout=1200) for p in procs]
