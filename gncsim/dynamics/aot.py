@@ -244,7 +244,7 @@ def build_module(spec: list, name: str, folder: Path) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix=f".{name}-", dir=folder))
     try:
-        env = dict(os.environ)
+        env = dict(os.environ, TMPDIR=str(work))  # the compiler's scratch goes too, whatever happens
         env["PYTHONPATH"] = os.pathsep.join([str(_PACKAGE.parents[1])] + [p for p in [env.get("PYTHONPATH")] if p])
         try:
             done = subprocess.run([sys.executable, "-m", "gncsim.dynamics.aot_build", name, str(work)],
