@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Problem", "Collocation", "solve", "residuals", "active_constraints", "CONVERGED", "MAX_DEFECT", "hermite_simpson_objective", "hermite_simpson_defect",
+__all__ = ["Problem", "Collocation", "solve", "corner_mesh", "residuals", "active_constraints", "CONVERGED", "MAX_DEFECT", "hermite_simpson_objective", "hermite_simpson_defect",
            "hermite_simpson_midpoint", "STATE_SCALE"]
 
 #: IPOPT statuses taken as converged (with the defects below :data:`MAX_DEFECT`).
@@ -64,8 +64,8 @@ class Problem:
     t0 : float
         Rail-exit time, s. x0 : ndarray (7,) the rail-exit state (fixed).
     segments : int
-        Segments in all (split between the phases in proportion to the guess's durations, with at least 40 %
-        in the burn, and at least 2 in each phase).
+        Segments in all (split between the phases in proportion to the guess's durations, with at least half
+        in the burn, and at least 2 in each phase; the burn's mesh is :meth:`mesh`).
     w_control, w_tilt, w_drift, w_rate : float
         Objective weights (:class:`gncsim.config.design.ObjectiveConfig`).
     target_height : float or None
@@ -109,11 +109,22 @@ class Problem:
         t_b = self.model.burnout
         coast = max(self.guess_t[-1] - t_b, 1e-3)
         burn = max(t_b - self.t0, 1e-3)
-        # the burn changes fastest (thrust-curve corners, the mass, the climb to peak speed): it gets at
-        # least 40 % of the segments
-        n_p = int(round(self.segments * max(burn / (burn + coast), 0.4)))
+        # the burn changes fastest (the thrust curve, the mass, the rail-exit weathercock oscillation at up to
+        # 3.4 Hz for the fin-tab rocket): it gets at least half of the segments
+        n_p = int(round(self.segments * max(burn / (burn + coast), 0.5)))
         n_p = min(max(n_p, 2), self.segments - 2)
         return n_p, self.segments - n_p
+
+    def mesh(self) -> tuple[np.ndarray, np.ndarray]:
+        """The mesh: node times of the powered phase ``(n_p + 1,)`` and node fractions of the coast ``(n_c + 1,)``.
+
+        The burn's nodes include the thrust curve's corners (:func:`corner_mesh`, with the corners of
+        :meth:`gncsim.design.model.PlanarModel.thrust_corners` between rail exit and burnout); the coast's are
+        uniform, at fractions of its free duration.
+        """
+        n_p, n_c = self.split()
+        times, kinks = self.model.thrust_corners(self.t0, self.model.burnout)
+        return corner_mesh(self.t0, self.model.burnout, n_p, times, kinks), np.linspace(0.0, 1.0, n_c + 1)
 
 
 @dataclass
@@ -165,6 +176,48 @@ class Collocation:
         return float(max(np.abs(self.defects).max(), np.abs(self.midpoint_defects).max()))
 
 
+def corner_mesh(start: float, end: float, n: int, corners, kinks) -> np.ndarray:
+    """``n`` segments from ``start`` to ``end`` whose nodes include the sharpest corners of the thrust curve.
+
+    Hermite–Simpson is fourth order where the dynamics are smooth, but a corner of the thrust curve
+    inside a segment (a jump in dT/dt) cuts it to second order there. The corners become nodes, the
+    sharpest first (largest |Δ dT/dt|), at most one per two segments (``n // 2``; a corner within 1 % of a
+    segment of a node already chosen is left where it is); the sub-intervals
+    between them then share the ``n`` segments so that the longest segment is as short as possible
+    (each sub-interval at least one, uniform within it).
+
+    Parameters
+    ----------
+    start, end : float
+        The phase's ends, s.
+    n : int
+        Its segments.
+    corners, kinks : array_like
+        Corner times strictly inside (start, end) and their slope changes (the ranking).
+
+    Returns
+    -------
+    ndarray (n + 1,)
+        Node times, ascending, from ``start`` to ``end``.
+    """
+    corners = np.asarray(corners, float)
+    gap = 0.01 * (end - start) / n                 # a corner this close to a node is as good as on it
+    chosen = []
+    for i in np.argsort(-np.asarray(kinks, float), kind="stable"):
+        if len(chosen) == n // 2:
+            break
+        if min(abs(corners[i] - e) for e in [start, end, *chosen]) > gap:
+            chosen.append(float(corners[i]))
+    chosen = np.sort(np.asarray(chosen, float))
+    edges = np.concatenate([[start], chosen, [end]])
+    lengths = np.diff(edges)
+    counts = np.ones(lengths.size, dtype=int)
+    for _ in range(n - counts.sum()):
+        counts[np.argmax(lengths / counts)] += 1
+    nodes = [np.linspace(a, b, c + 1)[:-1] for a, b, c in zip(edges[:-1], edges[1:], counts)]
+    return np.concatenate(nodes + [[end]])
+
+
 def _guess_at(problem: Problem, times: np.ndarray) -> np.ndarray:
     return np.column_stack([np.interp(times, problem.guess_t, problem.guess_x[:, j]) for j in range(7)])
 
@@ -181,7 +234,8 @@ def solve(problem: Problem) -> Collocation:
 
     model = problem.model
     S = STATE_SCALE
-    n_p, n_c = problem.split()
+    burn_mesh, coast_frac = problem.mesh()
+    n_p, n_c = burn_mesh.size - 1, coast_frac.size - 1
     t_b = model.burnout
     opti = ca.Opti()
     t_final = opti.variable()
@@ -200,23 +254,28 @@ def solve(problem: Problem) -> Collocation:
         Zm = opti.variable(7, n)
         Uk = opti.variable(1, n + 1)
         Um = opti.variable(1, n)
-        tb_expr = tb if tb is not None else t_final
-        h = (tb_expr - ta) / n
+        if tb is not None:                             # the burn: fixed nodes, on the thrust curve's corners
+            mesh = burn_mesh
+            h = ca.DM(np.diff(mesh)).T
+            tn = ca.DM(mesh).T
+            tm = ca.DM(0.5 * (mesh[:-1] + mesh[1:])).T
+        else:                                          # the coast: uniform, ending at the free apogee time
+            mesh = ta + coast_frac * (tf_guess - ta)
+            h = (t_final - ta) * ca.DM(np.diff(coast_frac)).T
+            tn = ta + ca.DM(coast_frac).T * (t_final - ta)
+            tm = ta + ca.DM(0.5 * (coast_frac[:-1] + coast_frac[1:])).T * (t_final - ta)
+        hx = ca.repmat(h, 7, 1)                        # h of every segment, per state row
         if z_prev_end is None:
             opti.subject_to(Z[:, 0] == problem.x0 / S)
         else:
             opti.subject_to(Z[:, 0] == z_prev_end[0])
             opti.subject_to(Uk[0, 0] == z_prev_end[1])
         Sc = ca.DM(S)
-        steps_n = ca.DM(np.arange(n + 1)).T
-        steps_m = ca.DM(np.arange(n) + 0.5).T
-        tn = ta + steps_n * h
-        tm = ta + steps_m * h
         Fn = f_map(n + 1)(Z * ca.repmat(Sc, 1, n + 1), Uk, tn, powered) / ca.repmat(Sc, 1, n + 1)
         Fm = f_map(n)(Zm * ca.repmat(Sc, 1, n), Um, tm, powered) / ca.repmat(Sc, 1, n)
         # eq. (20) and eq. (21), every segment at once
-        opti.subject_to(ca.vec(hermite_simpson_defect(h, Z[:, :-1], Z[:, 1:], Fn[:, :-1], Fm, Fn[:, 1:])) == 0)
-        opti.subject_to(ca.vec(hermite_simpson_midpoint(h, Z[:, :-1], Zm, Z[:, 1:], Fn[:, :-1], Fn[:, 1:])) == 0)
+        opti.subject_to(ca.vec(hermite_simpson_defect(hx, Z[:, :-1], Z[:, 1:], Fn[:, :-1], Fm, Fn[:, 1:])) == 0)
+        opti.subject_to(ca.vec(hermite_simpson_midpoint(hx, Z[:, :-1], Zm, Z[:, 1:], Fn[:, :-1], Fn[:, 1:])) == 0)
         # the control's rate, from the quadratic through u_k, u_{k+½}, u_{k+1}, at the node, midpoint and next node
         d0 = (-3 * Uk[:, :-1] + 4 * Um - Uk[:, 1:]) / h
         dm = (Uk[:, 1:] - Uk[:, :-1]) / h
@@ -226,7 +285,7 @@ def solve(problem: Problem) -> Collocation:
         w1 = problem.w_control * Uk[:, 1:] ** 2 + problem.w_tilt * (Z[4, 1:] * S[4]) ** 2 + problem.w_rate * d1 ** 2
         J = J + ca.sum2(hermite_simpson_objective(h, w0, wm, w1))                                      # eq. (19)
         if math.isfinite(problem.max_rate):
-            lim = problem.max_rate * h / 2
+            lim = ca.vec(problem.max_rate * h / 2)
             opti.subject_to(opti.bounded(-lim, ca.vec(Um - Uk[:, :-1]), lim))
             opti.subject_to(opti.bounded(-lim, ca.vec(Uk[:, 1:] - Um), lim))
         if math.isfinite(problem.max_command):
@@ -234,9 +293,7 @@ def solve(problem: Problem) -> Collocation:
         _, a_n, q_n, _ = out_map(n + 1)(Z * ca.repmat(Sc, 1, n + 1), Uk, tn, powered)
         _, a_m, q_m, _ = out_map(n)(Zm * ca.repmat(Sc, 1, n), Um, tm, powered)
         # |α| is bounded where the air is dense enough for it to mean something (see alpha_nodes)
-        tg_n = ta + np.arange(n + 1) * ((tb if tb is not None else tf_guess) - ta) / n
-        tg_m = ta + (np.arange(n) + 0.5) * ((tb if tb is not None else tf_guess) - ta) / n
-        for a_row, tg in ((a_n, tg_n), (a_m, tg_m)):
+        for a_row, tg in ((a_n, mesh), (a_m, 0.5 * (mesh[:-1] + mesh[1:]))):
             keep = [i for i, tt in enumerate(tg) if problem.alpha_applies(tt)]
             if keep:
                 opti.subject_to(opti.bounded(-problem.max_alpha, ca.vec(a_row[:, keep]), problem.max_alpha))
@@ -249,7 +306,7 @@ def solve(problem: Problem) -> Collocation:
         node_u.append(Uk)
         mid_u.append(Um)
         seg_info.append((n, ta, tb, powered))
-        guesses.append((Z, Zm, Uk, Um, n, ta, tb))
+        guesses.append((Z, Zm, Uk, Um, n, ta, tb, mesh))
     # apogee: zero vertical velocity, optionally at the target height
     Zf = node_z[-1][:, -1] * S
     opti.subject_to(Zf[2] * ca.cos(Zf[4]) - Zf[3] * ca.sin(Zf[4]) == 0)
@@ -260,9 +317,7 @@ def solve(problem: Problem) -> Collocation:
     opti.minimize(J)
     # initial guess: the open-loop flight
     opti.set_initial(t_final, tf_guess)
-    for Z, Zm, Uk, Um, n, ta, tb in guesses:
-        tb_g = tb if tb is not None else tf_guess
-        tn = np.linspace(ta, tb_g, n + 1)
+    for Z, Zm, Uk, Um, n, ta, tb, tn in guesses:
         tm = 0.5 * (tn[:-1] + tn[1:])
         opti.set_initial(Z, (_guess_at(problem, tn) / S).T)
         opti.set_initial(Zm, (_guess_at(problem, tm) / S).T)
@@ -282,9 +337,8 @@ def solve(problem: Problem) -> Collocation:
     status = str(stats.get("return_status", "unknown"))
     tf = float(value(t_final))
     t_nodes, x_nodes, u_nodes, t_mid, x_mid, u_mid, powered_seg = [], [], [], [], [], [], []
-    for (Z, Zm, Uk, Um, n, ta, tb), (_, _, _, pw) in zip(guesses, seg_info):
-        tb_v = tb if tb is not None else tf
-        tn = np.linspace(ta, tb_v, n + 1)
+    for (Z, Zm, Uk, Um, n, ta, tb, mesh), (_, _, _, pw) in zip(guesses, seg_info):
+        tn = mesh if tb is not None else ta + coast_frac * (tf - ta)
         z = np.asarray(value(Z)).reshape(7, n + 1).T * S
         zm = np.asarray(value(Zm)).reshape(7, n).T * S
         uk = np.asarray(value(Uk)).reshape(-1)

@@ -88,6 +88,8 @@ class PlanarModel:
     mixer_yaw: np.ndarray = None  # δ per panel per unit yaw command
     max_deflection: float = math.inf
     rate_limit: float = math.inf
+    motor_time: np.ndarray = None   # the thrust table's breakpoints in flight time, s (ignition + scaled time)
+    motor_thrust: np.ndarray = None  # its thrust there, N (scaled)
 
     @classmethod
     def from_plant(cls, plant, actuator=None, flight: int = 0) -> "PlanarModel":
@@ -166,6 +168,8 @@ class PlanarModel:
         mt = np.asarray(tab.motor.time, float)
         mth = np.asarray(tab.motor.thrust, float)
         thrust_f = ca.interpolant("thrust", "linear", [mt], mth)
+        self.motor_time = prm[L.P_T_IGNITION] + prm[L.P_TIME_SCALE] * mt
+        self.motor_thrust = prm[L.P_THRUST_SCALE] * mth
 
         X = ca.MX.sym("X", 7)
         U = ca.MX.sym("U", 1)
@@ -245,6 +249,33 @@ class PlanarModel:
     def burnout(self) -> float:
         """Burnout time, s (ignition plus burn time)."""
         return self.ignition + self.burn_time
+
+    def thrust_corners(self, start: float, end: float, min_fraction: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
+        """The thrust curve's corners strictly between ``start`` and ``end``: times and slope changes.
+
+        A corner is a breakpoint of the (piecewise-linear) thrust table where the slope changes, in flight
+        time; those whose slope change is below ``min_fraction`` of the largest in the window are left out.
+
+        Returns
+        -------
+        times : ndarray
+            Corner times, s, ascending.
+        kinks : ndarray
+            |change of dT/dt| there, N/s.
+        """
+        t = np.asarray(self.motor_time, float)
+        thr = np.asarray(self.motor_thrust, float)
+        if t.size < 3:
+            return np.zeros(0), np.zeros(0)
+        slope = np.diff(thr) / np.maximum(np.diff(t), 1e-300)
+        kink = np.abs(np.diff(slope))
+        tc = t[1:-1]
+        inside = (tc > start) & (tc < end) & (tc < self.burnout)
+        tc, kink = tc[inside], kink[inside]
+        if kink.size == 0:
+            return tc, kink
+        keep = kink > min_fraction * kink.max()
+        return tc[keep], kink[keep]
 
 
 def embed_state(x, prm: np.ndarray, heading: np.ndarray) -> np.ndarray:

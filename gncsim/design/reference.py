@@ -105,10 +105,18 @@ def open_loop(plant, heading: np.ndarray, software=None) -> OpenLoop:
     return OpenLoop(ts, states, planar, t_exit, t_apo, h_apo, rail_v, qbar, result)
 
 
-def control_at(col, t) -> np.ndarray:
-    """The optimal control at times ``t``: the quadratic through u_k, u_{k+½}, u_{k+1} of each segment."""
+def control_at(col, t, segment=None) -> np.ndarray:
+    """The optimal control at times ``t``: the quadratic through u_k, u_{k+½}, u_{k+1} of each segment.
+
+    This is the control that eqs. (19)–(21) imply: the transcription evaluates the dynamics with u_k,
+    u_{k+½} and u_{k+1} at a segment's start, middle and end, and its objective's control-rate term
+    differentiates the same quadratic. ``segment`` fixes the segment (else the one that holds each time).
+    """
     t = np.atleast_1d(np.asarray(t, float))
-    k = np.clip(np.searchsorted(col.t_nodes, t, side="right") - 1, 0, col.t_mid.size - 1)
+    if segment is None:
+        k = np.clip(np.searchsorted(col.t_nodes, t, side="right") - 1, 0, col.t_mid.size - 1)
+    else:
+        k = np.full(t.shape, int(segment))
     h = col.t_nodes[k + 1] - col.t_nodes[k]
     s = np.clip((t - col.t_nodes[k]) / h, 0.0, 1.0)
     u0, um, u1 = col.u_nodes[k], col.u_mid[k], col.u_nodes[k + 1]
@@ -161,8 +169,10 @@ def accumulated_velocity(t: np.ndarray, specific_force: np.ndarray, start: float
 def forward_integrate(model, col, rtol: float = 1e-10, atol: float = 1e-9) -> np.ndarray:
     """The continuous model flown from the first node with the optimal control; states at the nodes ``(K, 7)``.
 
-    Each phase is integrated on its own (burnout ends the powered one) by an adaptive Runge–Kutta method
-    (scipy's DOP853) that stops at every node, so the thrust curve's corners are met.
+    The flight is integrated segment by segment, each with its own control (the quadratic of
+    :func:`control_at`) and phase (burnout ends the powered one), by an adaptive Runge–Kutta method
+    (scipy's DOP853) that starts afresh at every node, so a corner on a node is met exactly; the state is
+    carried from one segment to the next (not reset to the nodes), so the error accumulates as a flight's would.
     """
     from scipy.integrate import solve_ivp
 
@@ -170,7 +180,7 @@ def forward_integrate(model, col, rtol: float = 1e-10, atol: float = 1e-9) -> np
     x = col.x_nodes[0].copy()
     for k in range(col.t_mid.size):
         p = bool(col.powered[k])
-        sol = solve_ivp(lambda t, y: model.derivative(y, control_at(col, t)[0], t, p),
+        sol = solve_ivp(lambda t, y, k=k, p=p: model.derivative(y, control_at(col, t, k)[0], t, p),
                         (col.t_nodes[k], col.t_nodes[k + 1]), x, method="DOP853", rtol=rtol, atol=atol)
         x = sol.y[:, -1]
         out.append(x.copy())

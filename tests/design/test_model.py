@@ -11,6 +11,8 @@ from scipy.integrate import solve_ivp
 from gncsim.design.linearise import plant_derivative
 from gncsim.design.model import embed_state, project_state
 
+from .conftest import FIN_TABS
+
 STATES = [  # (s, h, u, v, θ, r, m), command, time, powered
     ([100.0, 1800.0, 250.0, 3.0, 0.06, 0.1, 21.0], 0.02, 1.5, True),
     ([20.0, 1450.0, 60.0, -1.0, 0.05, -0.3, 22.2], -0.1, 0.6, True),
@@ -64,3 +66,19 @@ def test_with_zero_control_the_model_and_the_6dof_plant_agree_on_apogee_and_traj
     assert np.abs(x[:, 1] - ref[:, 1]).max() < 0.05
     assert np.abs(x[:, 0] - ref[:, 0]).max() < 0.01
     assert np.degrees(np.abs(x[:, 4] - ref[:, 4]).max()) < 1e-3
+
+
+def test_the_thrust_curves_corners_are_the_motor_files_breakpoints_where_the_slope_changes(fin_tabs):
+    _, _, _, pm, _ = fin_tabs
+    # rockets/data/Cesaroni_M1670.eng (time s, thrust N), scale factors 1: the slope changes at every row
+    eng = np.loadtxt(FIN_TABS.parent / "data" / "Cesaroni_M1670.eng", skiprows=1)
+    t, thr = np.concatenate([[0.0], eng[:, 0]]), np.concatenate([[0.0], eng[:, 1]])
+    slope = np.diff(thr) / np.diff(t)
+    times, kinks = pm.thrust_corners(0.3, pm.burnout)
+    inside = (t[1:-1] > 0.3) & (t[1:-1] < pm.burnout)
+    np.testing.assert_allclose(times, t[1:-1][inside], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(kinks, np.abs(np.diff(slope))[inside], rtol=1e-12)
+    assert times.size == 9 and times[-1] == pytest.approx(3.4)        # 0.5 … 3.4 s; burnout (3.9 s) excluded
+    # min_fraction: a corner whose slope change is below that fraction of the sharpest (3233 N/s at 3 s) is left out
+    few, _ = pm.thrust_corners(0.3, pm.burnout, min_fraction=0.2)
+    assert set(np.round(few, 6)) == {3.0, 3.3, 3.4}
