@@ -14,18 +14,20 @@ Strict and bounded like the rest of the schema. Every field has a default, so
       gains:
         weights: {Q: [[1000, 0], [0, 1]], R: [[1]]}   # LQR
         # or python: package.module:function   (A, B, C, D, breakpoint) -> K
+        roll_weights: {Q: [[1, 0], [0, 0.01]], R: [[4]]}   # roll LQR per breakpoint
+        # or roll: [kp, kd]                                  # fixed roll gains instead
 """
 
 from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from .strict import Integer, StrictModel
 
 __all__ = ["DesignConfig", "ObjectiveConfig", "PathConstraintsConfig", "GainConfig", "LqrWeightsConfig",
-           "PolePlacementConfig",
+           "RollWeightsConfig", "PolePlacementConfig",
            "SolverConfig"]
 
 
@@ -66,6 +68,19 @@ class LqrWeightsConfig(_Strict):
     R: Matrix = Field([[1.0]], description="Command weight, 1×1 (positive).")
 
 
+class RollWeightsConfig(_Strict):
+    """LQR weights of the roll loop on (roll_angle, roll_rate) and the roll command, at every breakpoint.
+
+    The defaults give k_φ = √(Q₁₁/R) = 0.5 rad of command per rad of roll at every breakpoint (the angle gain of
+    an LQR on a roll axis without stiffness does not depend on the authority), and a rate gain that gives
+    the loop at least 0.7 damping where the tabs' authority is small and about √(Q₂₂/R) = 0.05 s where it is large.
+    """
+
+    Q: Matrix = Field([[1.0, 0.0], [0.0, 0.01]], description="State weight on (roll_angle, roll_rate), 2×2 "
+                                                              "(positive semi-definite).")
+    R: Matrix = Field([[4.0]], description="Roll-command weight, 1×1 (positive).")
+
+
 class PolePlacementConfig(_Strict):
     """PD gains by pole placement: the reduced model's closed-loop poles at ω_n (−ζ ± j√(1−ζ²))."""
 
@@ -77,8 +92,11 @@ class GainConfig(_Strict):
     """How the gain of each breakpoint is made: LQR, or a function of the linear model named by its Python path.
 
     The in-plane (yaw) gain is designed; the pitch axis gets the same gain about a zero reference (the
-    rocket is axisymmetric), and the roll axis the fixed ``roll`` gains, which hold the body's roll so that
-    the yaw and pitch signals stay in the planes they were designed in.
+    rocket is axisymmetric). The roll axis, which holds the body's roll so that the yaw and pitch signals
+    stay in the planes they were designed in, gets an LQR gain per breakpoint on the roll model
+    (:mod:`gncsim.design.roll`) with ``roll_weights``, and the trim that cancels the canted panels' roll;
+    or, when ``roll`` is given, those fixed gains at every breakpoint and no trim (``roll`` replaces the roll
+    design; a file that gives both is refused). ``pole_placement`` and ``python`` are for the yaw gain only.
     """
 
     weights: LqrWeightsConfig = Field(default_factory=LqrWeightsConfig, description="LQR weights (the default method).")
@@ -86,8 +104,17 @@ class GainConfig(_Strict):
         None, description="PD gains on (yaw_angle, yaw_rate) by pole placement instead of LQR.")
     python: Annotated[str, Field(pattern=r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*$")] | None = Field(
         None, description="package.module:function taking (A, B, C, D, breakpoint) and returning K (1×2).")
-    roll: Annotated[list[Annotated[float, Field(ge=0, le=100)]], Field(min_length=2, max_length=2)] = Field(
-        [0.5, 0.05], description="Roll gains on [roll_angle, roll_rate] (rad per rad, rad per rad/s).")
+    roll_weights: RollWeightsConfig = Field(default_factory=RollWeightsConfig,
+                                            description="Roll LQR weights (the default roll method).")
+    roll: Annotated[list[Annotated[float, Field(ge=0, le=100)]], Field(min_length=2, max_length=2)] | None = Field(
+        None, description="Fixed roll gains on [roll_angle, roll_rate] (rad per rad, rad per rad/s) instead of the "
+                          "roll LQR.")
+
+    @model_validator(mode="after")
+    def _one_roll_method(self):
+        if self.roll is not None and "roll_weights" in self.model_fields_set:
+            raise ValueError("give roll (fixed roll gains) or roll_weights (the roll LQR), not both")
+        return self
 
 
 class SolverConfig(_Strict):

@@ -9,5 +9,6 @@ One concept per module:
 * :mod:`~gncsim.design.linearise`: A, B, C, D about the reference by automatic differentiation;
 * :mod:`~gncsim.design.reduction`: the reduced-order model (python-control ``minreal`` and ``balred``);
 * :mod:`~gncsim.design.synthesis`: a gain per breakpoint (LQR or the user's function), poles and margins;
+* :mod:`~gncsim.design.roll`: the roll axis per breakpoint (the fin panels' roll moment linearised) and its LQR;
 * :mod:`~gncsim.design.pipeline`: the whole design from a rocket file, and its outputs.
 """

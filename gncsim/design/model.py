@@ -86,10 +86,12 @@ class PlanarModel:
     burn_time: float = 0.0
     ignition: float = 0.0
     mixer_yaw: np.ndarray = None  # δ per panel per unit yaw command
+    mixer_roll: np.ndarray = None  # δ per panel per unit roll command
     max_deflection: float = math.inf
     rate_limit: float = math.inf
     motor_time: np.ndarray = None   # the thrust table's breakpoints in flight time, s (ignition + scaled time)
     motor_thrust: np.ndarray = None  # its thrust there, N (scaled)
+    tables: dict = None             # the fin tables and the air (density, speed of sound) the roll model uses
 
     @classmethod
     def from_plant(cls, plant, actuator=None, flight: int = 0) -> "PlanarModel":
@@ -112,12 +114,14 @@ class PlanarModel:
         heading = np.array([math.sin(az), math.cos(az), 0.0])
         n_fins = plant.n_fins
         mixer_yaw = np.zeros(n_fins)
+        mixer_roll = np.zeros(n_fins)
         max_defl, rate_lim = math.inf, math.inf
         if actuator is not None:
             mixer_yaw[np.asarray(actuator.panels)] = np.asarray(actuator.mixer)[:, 2]
+            mixer_roll[np.asarray(actuator.panels)] = np.asarray(actuator.mixer)[:, 0]
             max_defl, rate_lim = actuator.servo.max_deflection, actuator.servo.rate_limit
         model = cls(prm, heading, burn_time=float(prm[L.P_BURN_TIME]), ignition=float(prm[L.P_T_IGNITION]),
-                    mixer_yaw=mixer_yaw, max_deflection=float(max_defl), rate_limit=float(rate_lim))
+                    mixer_yaw=mixer_yaw, mixer_roll=mixer_roll, max_deflection=float(max_defl), rate_limit=float(rate_lim))
         model._build(ca, tab)
         return model
 
@@ -157,6 +161,9 @@ class PlanarModel:
         fin_set = np.asarray(tab.fins.fin_set)
         fin_theta = np.asarray(tab.fins.theta, float)
         fin_cant = np.asarray(tab.fins.cant, float)
+        # what the roll model (gncsim.design.roll) builds on: the same tables, not copies
+        self.tables = {"fin_cn": fin_cn, "fin_xcp": fin_xcp, "fin_rcp": fin_rcp, "fin_set": fin_set,
+                       "fin_theta": fin_theta, "fin_cant": fin_cant}
 
         # atmosphere: density and speed of sound on the plant's uniform grid (clamped like the plant)
         z0, dz = float(tab.atmosphere.grid[0]), float(tab.atmosphere.grid[1])
@@ -178,6 +185,8 @@ class PlanarModel:
         h, u, v, th, r, m = X[1], X[2], X[3], X[4], X[5], X[6]
         zc = _clamp(h, float(zg[0]), float(zg[-1]))
         rho, a_snd = rho_f(zc), snd_f(zc)
+        self.tables["air"] = lambda height: (rho_f(_clamp(height, float(zg[0]), float(zg[-1]))),
+                                             snd_f(_clamp(height, float(zg[0]), float(zg[-1]))))
         g = prm[L.P_GRAVITY] * (1.0 - prm[L.P_GRAVITY_K1] * h + prm[L.P_GRAVITY_K2] * h * h)
         tau = t - prm[L.P_T_IGNITION]
         burning = ca.logic_and(tau >= 0.0, tau <= prm[L.P_BURN_TIME])

@@ -81,6 +81,7 @@ class DesignResult:
             "breakpoints": [{k: b[k] for k in ("velocity_fraction", "time", "K", "poles", "gain_margin_db",
                                                "phase_margin_deg", "hankel_kept", "hankel_dropped",
                                                "sampled_radius")}
+                            | ({"roll": b["roll"]} if "roll" in b else {})
                             for b in self.breakpoints],
         }
 
@@ -92,6 +93,20 @@ def _fin_servos(software):
         if isinstance(b, FinServoActuator):
             return b
     return None
+
+
+def _weights(loaded, weights, name, states, command):
+    """Q (2×2, positive semi-definite) and R (1×1, positive) of ``design.gains.<name>``, or exit 2 at the field."""
+    Q, R = np.asarray(weights.Q, float), np.asarray(weights.R, float)
+    if Q.shape != (2, 2):
+        raise loaded.error(f"Q must be 2x2 ({states}), got {Q.shape[0]}x{Q.shape[1]}", "design", "gains", name, "Q")
+    if R.shape != (1, 1):
+        raise loaded.error(f"R must be 1x1 ({command}), got {R.shape[0]}x{R.shape[1]}", "design", "gains", name, "R")
+    if np.any(np.linalg.eigvalsh(0.5 * (Q + Q.T)) < -1e-12):
+        raise loaded.error("Q must be positive semi-definite", "design", "gains", name, "Q")
+    if R[0, 0] <= 0.0:
+        raise loaded.error("R must be positive", "design", "gains", name, "R")
+    return Q, R
 
 
 def _problem(cfg, pm, ol):
@@ -128,6 +143,7 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
     from .model import PlanarModel
     from .reduction import reduce_attitude
     from .reference import accumulated_velocity, dense_reference, design_plant, forward_integrate, open_loop
+    from .roll import RollModel, roll_gain
     from .synthesis import design_gain, sampled_radius
 
     cfg = loaded.config.design
@@ -136,17 +152,10 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
     if segments is not None or breakpoints is not None:
         cfg = cfg.model_copy(update={k: v for k, v in (("segments", segments), ("breakpoints", breakpoints))
                                      if v is not None})
-    Q, R = np.asarray(cfg.gains.weights.Q, float), np.asarray(cfg.gains.weights.R, float)
-    if Q.shape != (2, 2):
-        raise loaded.error(f"Q must be 2x2 (yaw_angle, yaw_rate), got {Q.shape[0]}x{Q.shape[1]}",
-                           "design", "gains", "weights", "Q")
-    if R.shape != (1, 1):
-        raise loaded.error(f"R must be 1x1 (the yaw command), got {R.shape[0]}x{R.shape[1]}",
-                           "design", "gains", "weights", "R")
-    if np.any(np.linalg.eigvalsh(0.5 * (Q + Q.T)) < -1e-12):
-        raise loaded.error("Q must be positive semi-definite", "design", "gains", "weights", "Q")
-    if R[0, 0] <= 0.0:
-        raise loaded.error("R must be positive", "design", "gains", "weights", "R")
+    Q, R = _weights(loaded, cfg.gains.weights, "weights", "yaw_angle, yaw_rate", "the yaw command")
+    roll_QR = None
+    if cfg.gains.roll is None:
+        roll_QR = _weights(loaded, cfg.gains.roll_weights, "roll_weights", "roll_angle, roll_rate", "the roll command")
     if cfg.gains.python is not None:            # refused before any work
         from ..registry import RegistryError
         from .synthesis import GAIN_FUNCTIONS
@@ -183,6 +192,7 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
     timings["reference"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     lin = Linearisation(pm)
+    roll_model = RollModel(pm) if roll_QR is not None else None
     frac = ref["velocity_fraction"]
     for j, f in enumerate(np.linspace(frac[0], LAST_FRACTION, cfg.breakpoints)):
         t = float(np.interp(f, frac, ref["t"]))
@@ -203,13 +213,33 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
               "gain_margin_db": gain.gain_margin_db, "phase_margin_deg": gain.phase_margin_deg,
               "hankel_kept": reduced.hankel_kept.tolist(), "hankel_dropped": reduced.hankel_dropped.tolist(),
               "stable": gain.stable}
+        if roll_model is not None:
+            rl = roll_model(x, u)
+            try:
+                rg = roll_gain(rl, *roll_QR)
+            except ValueError as exc:
+                raise loaded.error(str(exc), "design", "gains", "roll_weights") from None
+            bp["roll"] = {"K": rg.K.ravel().tolist(), "poles": [[float(p.real), float(p.imag)] for p in rg.poles],
+                          "gain_margin_db": rg.gain_margin_db, "phase_margin_deg": rg.phase_margin_deg,
+                          "sampled_radius": sampled_radius(rl, rg.K, servos.servo.tau, SNIPPET_RATE_HZ),
+                          "trim_rad": rl.trim, "disturbance_radps2": rl.disturbance, "ixx_kgm2": rl.ixx,
+                          "cl_delta_per_rad": rl.cl_delta, "cl_p": rl.cl_p, "A": rl.A.tolist(), "B": rl.B.tolist()}
+            bp["stable"] = gain.stable and rg.stable
         result.breakpoints.append(bp)
-        if not gain.stable:
-            worst = max(gain.poles, key=lambda p: p.real)
-            raise DesignFailure(f"breakpoint {j} (velocity fraction {f:.3f}, t = {t:.2f} s) is unstable in closed "
-                                f"loop: pole {worst.real:.4g}{worst.imag:+.4g}j", col, result)
+        where = f"breakpoint {j} (velocity fraction {f:.3f}, t = {t:.2f} s)"
+        for axis, g in (("yaw", gain), ("roll", rg if roll_model is not None else None)):
+            if g is not None and not g.stable:
+                worst = max(g.poles, key=lambda p: p.real)
+                raise DesignFailure(f"{where} is unstable in closed loop ({axis}): pole "
+                                    f"{worst.real:.4g}{worst.imag:+.4g}j", col, result)
+        if roll_model is not None and not bp["roll"]["sampled_radius"] < 1.0:
+            # the roll loop is fast enough for the servo lag and the sampling to break it (flown, such gains lose
+            # the roll axis), so the sampled loop is a stability condition here too
+            raise DesignFailure(f"{where} is unstable in closed loop (roll, with the {servos.servo.tau * 1e3:g} ms servo "
+                                f"lag sampled at {SNIPPET_RATE_HZ:g} Hz): spectral radius "
+                                f"{bp['roll']['sampled_radius']:.4f}; lower the roll-rate weight", col, result)
     timings["breakpoints"] = time.perf_counter() - t0
-    result.roll_gains = list(cfg.gains.roll)
+    result.roll_gains = list(cfg.gains.roll) if cfg.gains.roll is not None else None
     return result
 
 
@@ -219,20 +249,29 @@ def _scale():
     return STATE_SCALE
 
 
-def schedule_document(result: DesignResult, roll_gains=(0.5, 0.05)) -> dict:
-    """The schedule in the format of contract C4 (states: roll, pitch and yaw angles and rates; axes: roll, pitch, yaw)."""
+def schedule_document(result: DesignResult, roll_gains=None) -> dict:
+    """The schedule in the format of contract C4 (states: roll, pitch and yaw angles and rates; axes: roll, pitch, yaw).
+
+    The roll row is the breakpoint's roll LQR gain and its u_ref the roll trim, or, with ``roll_gains``
+    ``(kp, kd)``, those fixed gains and no trim. A, B, C, D, the poles and the margins are the in-plane
+    attitude loop's (the roll loop's are in the summary).
+    """
     from ..config.schedule import SCHEDULE_FORMAT, SCHEDULE_VERSION
 
     bps = []
     for b in result.breakpoints:
         ky = b["K"]
-        K = [[roll_gains[0], roll_gains[1], 0, 0, 0, 0],
+        if roll_gains is not None:
+            kr, trim = list(roll_gains), 0.0
+        else:
+            kr, trim = b["roll"]["K"], float(b["roll"]["trim_rad"])
+        K = [[kr[0], kr[1], 0, 0, 0, 0],
              [0, 0, ky[0], ky[1], 0, 0],
              [0, 0, 0, 0, ky[0], ky[1]]]
         lm = b["linear"]
         bps.append({"velocity_fraction": b["velocity_fraction"], "time": b["time"],
                     "x_ref": [0.0, 0.0, 0.0, 0.0, float(b["x"][4]), float(b["x"][5])],
-                    "u_ref": [0.0, 0.0, float(b["u"])], "K": K,
+                    "u_ref": [trim, 0.0, float(b["u"])], "K": K,
                     "A": lm.A_att.tolist(), "B": lm.B_att.tolist(), "C": lm.C_att.tolist(), "D": lm.D_att.tolist(),
                     "poles": b["poles"], "gain_margin_db": _finite(b["gain_margin_db"], 1e6),
                     "phase_margin_deg": _finite(b["phase_margin_deg"], 360.0)})
@@ -240,7 +279,9 @@ def schedule_document(result: DesignResult, roll_gains=(0.5, 0.05)) -> dict:
             "accumulated_velocity_total_mps": result.total_velocity, "states": list(SCHEDULE_STATES),
             "axes": list(SCHEDULE_AXES), "breakpoints": bps, "rocket": result.name,
             "notes": "gncsim design: yaw gains by LQR on the reduced in-plane attitude model; pitch the same gains "
-                     "about zero; roll fixed gains on roll angle and rate."}
+                     "about zero; roll " + ("fixed gains on roll angle and rate." if roll_gains is not None else
+                                           "LQR gains on roll angle and rate per breakpoint, trim in u_ref; A, B, C, "
+                                           "D, poles and margins are the in-plane loop's.")}
 
 
 def _finite(v, cap):
@@ -310,7 +351,7 @@ def write_design(result: DesignResult, stage, plots: bool = False) -> list:
     data = np.column_stack([np.asarray(v, float) for v in cols.values()])
     np.savetxt(stage / "reference.csv", data, delimiter=",", header=header, comments="", fmt="%.10g")
     written += [stage / "reference.parquet", stage / "reference.csv"]
-    (stage / "schedule.json").write_text(dumps(schedule_document(result, getattr(result, "roll_gains", (0.5, 0.05))),
+    (stage / "schedule.json").write_text(dumps(schedule_document(result, getattr(result, "roll_gains", None)),
                                                indent=1) + "\n")
     (stage / "summary.json").write_text(dumps(result.summary(), indent=2) + "\n")
     (stage / "controller.yaml").write_text(controller_snippet("schedule.json"))

@@ -37,11 +37,19 @@ def plot_design(result, folder) -> list:
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     ax[0].plot(f, K[:, 0], "o-", label="K yaw_angle")
     ax[0].plot(f, K[:, 1], "s-", label="K yaw_rate")
+    if all("roll" in b for b in result.breakpoints):
+        Kr = np.array([b["roll"]["K"] for b in result.breakpoints])
+        ax[0].plot(f, Kr[:, 0], "^-", label="K roll_angle")
+        ax[0].plot(f, Kr[:, 1], "v-", label="K roll_rate")
+        ax[0].set_yscale("log")
     ax[0].set(xlabel="velocity fraction", ylabel="gain")
     ax[0].legend()
     for b in result.breakpoints:
         p = np.array(b["poles"])
-        ax[1].scatter(np.full(len(p), b["velocity_fraction"]), p[:, 0], s=12)
+        ax[1].scatter(np.full(len(p), b["velocity_fraction"]), p[:, 0], s=12, c="C0")
+        if "roll" in b:
+            p = np.array(b["roll"]["poles"])
+            ax[1].scatter(np.full(len(p), b["velocity_fraction"]), p[:, 0], s=12, c="C3", marker="^")
     ax[1].set(xlabel="velocity fraction", ylabel="closed-loop pole real part, 1/s")
     fig.tight_layout()
     fig.savefig(folder / "gains_poles.png", dpi=110)

@@ -64,7 +64,60 @@ def test_the_schedule_is_contract_c4_and_its_gains_are_the_summary_s(designed):
     for j, b in enumerate(summary["breakpoints"]):
         np.testing.assert_allclose(s.K[j, 2, 4:], b["K"])          # yaw: the designed gain
         np.testing.assert_allclose(s.K[j, 1, 2:4], b["K"])         # pitch: the same gain
-        np.testing.assert_allclose(s.K[j, 0, :2], [0.5, 0.05])     # roll: the file's gains
+        np.testing.assert_allclose(s.K[j, 0, :2], b["roll"]["K"])  # roll: the breakpoint's roll LQR
+        np.testing.assert_allclose(s.u_ref[j, 0], b["roll"]["trim_rad"])
+        assert max(p[0] for p in b["roll"]["poles"]) < 0.0 and b["roll"]["sampled_radius"] < 1.0
+        assert b["roll"]["phase_margin_deg"] > 60.0
+        # the trim cancels the canted fins' roll: about −0.9° of tab for the 0.2° of fin cant
+        assert -1.0 < math.degrees(b["roll"]["trim_rad"]) < -0.8
+    assert np.all(s.K[:, 0, 2:] == 0.0) and np.all(s.K[:, 1:, :2] == 0.0)     # roll decoupled from pitch and yaw
+
+
+def _peak_roll_rate_deg_s(result):
+    from gncsim.dynamics import layout as L
+
+    log = result.log[0, :result.log_rows[0]]
+    t = log[:, 0]
+    k = (t > result.event("rail_exit_time", 0)) & (t < result.event("apogee_time", 0))
+    return float(np.degrees(np.abs(log[k, L.LOG_COLUMNS.index("p_radps")])).max())
+
+
+@pytest.mark.parametrize("wind", [False, True])
+def test_the_designed_roll_gains_hold_the_roll_rate_against_the_fixed_ones_and_open_loop(designed, tmp_path, wind):
+    from gncsim.build import build_flight_software, build_model, build_plant
+    from gncsim.config.loader import load_rocket_file
+    from gncsim.flight.simulation import simulate
+
+    folder, _ = designed
+    doc = json.loads((folder / "schedule.json").read_text())
+    fixed = copy.deepcopy(doc)                      # what design.gains.roll: [0.5, 0.05] writes
+    for b in fixed["breakpoints"]:
+        b["K"][0][:2] = [0.5, 0.05]
+        b["u_ref"][0] = 0.0
+    (tmp_path / "fixed.json").write_text(json.dumps(fixed))
+    peaks = {}
+    for name, schedule in (("designed", folder / "schedule.json"), ("fixed", tmp_path / "fixed.json"), ("open", None)):
+        data = _data()
+        del data["design"]
+        if not wind:
+            del data["environment"]["wind"]
+        if schedule is None:
+            del data["controller"], data["actuators"]
+        else:
+            data["controller"] = yaml.safe_load((folder / "controller.yaml").read_text())["controller"]
+            data["controller"]["schedule"] = str(schedule)
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(dump(data))
+        model = build_model(load_rocket_file(path))
+        software = build_flight_software(load_rocket_file(path), model) if schedule is not None else None
+        peaks[name] = _peak_roll_rate_deg_s(simulate(build_plant(model), software))
+    # measured (°/s): still air 2.2 designed, 7.6 fixed, 282 open loop; turbulent wind 19.1, 16.1, 283 (the wind's
+    # peak is a transient at 2.36 s, where the designed and the fixed gains are within 3 % of each other)
+    assert peaks["open"] > 250.0
+    if wind:
+        assert peaks["designed"] < 25.0 and peaks["fixed"] < 25.0
+    else:
+        assert peaks["designed"] < 3.0 and peaks["designed"] < 0.5 * peaks["fixed"]
 
 
 def _tilt_error_deg(result, reference_csv, heading):
@@ -152,6 +205,17 @@ BAD = {
                                               ("design", "gains", "python"), "no_such_team"),
     "no design section": (_set(("design",), None), ("name",), "no design: section"),
     "no fin servos": (lambda d: (d.pop("actuators"), d.pop("controller")), ("design",), "fin servos"),
+    "roll Q of the wrong shape": (_set(("design", "gains", "roll_weights", "Q"), [[1.0]]),
+                                  ("design", "gains", "roll_weights", "Q"), "Q must be 2x2 (roll_angle, roll_rate)"),
+    "roll R zero": (_set(("design", "gains", "roll_weights", "R"), [[0.0]]),
+                    ("design", "gains", "roll_weights", "R"), "positive"),
+    "roll Q not positive semi-definite": (_set(("design", "gains", "roll_weights", "Q"), [[1, 2], [2, 1]]),
+                                          ("design", "gains", "roll_weights", "Q"), "positive semi-definite"),
+    "fixed roll gains and roll weights": (_set(("design", "gains", "roll"), [0.5, 0.05]), ("design", "gains"),
+                                          "not both"),
+    "negative fixed roll gain": (lambda d: (d["design"]["gains"].pop("roll_weights"),
+                                            _set(("design", "gains", "roll"), [-0.5, 0.05])(d)),
+                                 ("design", "gains", "roll", 0), "greater than or equal to 0"),
 }
 
 
@@ -172,6 +236,8 @@ def test_a_malformed_design_section_exits_2_at_its_line(tmp_path, case):
 
 @pytest.mark.parametrize("change, words", [
     (_set(("design", "gains", "weights", "Q"), [[0.0, 0.0], [0.0, 0.0]]), "breakpoint 0"),
+    # a roll-rate weight that makes the roll loop too fast for the 10 ms servo at 200 Hz (flown, it loses the roll)
+    (_set(("design", "gains", "roll_weights", "Q"), [[1.0, 0.0], [0.0, 0.16]]), "roll, with the 10 ms servo lag"),
     (lambda d: (_set(("design", "target_apogee_m"), 20000.0)(d), _set(("design", "solver"), {"max_iterations": 60})(d)),
      "IPOPT"),
 ])
@@ -187,8 +253,25 @@ def test_an_unstable_breakpoint_or_an_infeasible_problem_exits_1_and_keeps_the_l
     assert (tmp_path / "out" / "last_iterate.csv").is_file()
     if words == "IPOPT":
         assert "target_apogee_m" in out.stderr                 # the constraint that is active
-    else:
+    elif words == "breakpoint 0":
         assert "unstable" in out.stderr and "pole" in out.stderr
+    else:
+        assert "unstable" in out.stderr and "spectral radius" in out.stderr
+
+
+def test_fixed_roll_gains_replace_the_roll_design(tmp_path):
+    data = _data()
+    gains = data["design"]["gains"]
+    del gains["roll_weights"]
+    gains["roll"] = [0.4, 0.03]
+    path = tmp_path / "rocket.yaml"
+    path.write_text(dump(data))
+    out = invoke(["design", path, "--json", "--out", tmp_path / "out"], cwd=tmp_path)
+    assert out.code == 0, out.stderr
+    s = load_schedule(tmp_path / "out" / "schedule.json")
+    np.testing.assert_array_equal(s.K[:, 0, :2], np.tile([0.4, 0.03], (s.K.shape[0], 1)))
+    assert np.all(s.u_ref[:, 0] == 0.0)                        # no trim with fixed gains
+    assert all("roll" not in b for b in json.loads(out.stdout)["breakpoints"])
 
 
 def test_write_puts_the_scheduled_controller_into_the_rocket_file(tmp_path):
