@@ -110,4 +110,4 @@ design:
   constraints: {max_alpha_deg: 8}
   gains:
     weights: {Q: [[1000, 0], [0, 1]], R: [[1]]}     # LQR weights on (yaw_angle, yaw_rate) and the command
-    roll_weights: {Q: [[1, 0], [0, 0.01]], R: [[4]]}  # roll LQR per breakpoint on (roll_angle, roll_rate); or roll: [kp, kd]
+    roll_weights: {Q: [[1, 0], [0, 0.0025]], R: [[4]]}  # roll LQR per breakpoint on (roll_angle, roll_rate); or roll: [kp, kd]

@@ -14,7 +14,7 @@ Strict and bounded like the rest of the schema. Every field has a default, so
       gains:
         weights: {Q: [[1000, 0], [0, 1]], R: [[1]]}   # LQR
         # or python: package.module:function   (A, B, C, D, breakpoint) -> K
-        roll_weights: {Q: [[1, 0], [0, 0.01]], R: [[4]]}   # roll LQR per breakpoint
+        roll_weights: {Q: [[1, 0], [0, 0.0025]], R: [[4]]}   # roll LQR per breakpoint
         # or roll: [kp, kd]                                  # fixed roll gains instead
 """
 
@@ -72,11 +72,13 @@ class RollWeightsConfig(_Strict):
     """LQR weights of the roll loop on (roll_angle, roll_rate) and the roll command, at every breakpoint.
 
     The defaults give k_φ = √(Q₁₁/R) = 0.5 rad of command per rad of roll at every breakpoint (the angle gain of
-    an LQR on a roll axis without stiffness does not depend on the authority), and a rate gain that gives
-    the loop at least 0.7 damping where the tabs' authority is small and about √(Q₂₂/R) = 0.05 s where it is large.
+    an LQR on a roll axis without stiffness does not depend on the authority), and a rate gain that damps the
+    loop where the tabs' authority is small (0.11 s at the fin-tab rocket's rail exit) and tends to
+    √(Q₂₂/R) = 0.025 s where it is large: the largest rate weight tried whose loop, sampled at 200 Hz with the
+    servo lag, stays stable with its measurement one sample late (docs/design.md).
     """
 
-    Q: Matrix = Field([[1.0, 0.0], [0.0, 0.01]], description="State weight on (roll_angle, roll_rate), 2×2 "
+    Q: Matrix = Field([[1.0, 0.0], [0.0, 0.0025]], description="State weight on (roll_angle, roll_rate), 2×2 "
                                                               "(positive semi-definite).")
     R: Matrix = Field([[4.0]], description="Roll-command weight, 1×1 (positive).")
 

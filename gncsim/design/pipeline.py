@@ -193,6 +193,8 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
     t0 = time.perf_counter()
     lin = Linearisation(pm)
     roll_model = RollModel(pm) if roll_QR is not None else None
+    nav = loaded.config.navigation
+    on_estimate = nav is not None and nav.type != "truth"      # the controller reads a filter's estimate
     frac = ref["velocity_fraction"]
     for j, f in enumerate(np.linspace(frac[0], LAST_FRACTION, cfg.breakpoints)):
         t = float(np.interp(f, frac, ref["t"]))
@@ -222,6 +224,7 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
             bp["roll"] = {"K": rg.K.ravel().tolist(), "poles": [[float(p.real), float(p.imag)] for p in rg.poles],
                           "gain_margin_db": rg.gain_margin_db, "phase_margin_deg": rg.phase_margin_deg,
                           "sampled_radius": sampled_radius(rl, rg.K, servos.servo.tau, SNIPPET_RATE_HZ),
+                          "sampled_radius_delayed": sampled_radius(rl, rg.K, servos.servo.tau, SNIPPET_RATE_HZ, 1),
                           "trim_rad": rl.trim, "disturbance_radps2": rl.disturbance, "ixx_kgm2": rl.ixx,
                           "cl_delta_per_rad": rl.cl_delta, "cl_p": rl.cl_p, "A": rl.A.tolist(), "B": rl.B.tolist()}
             bp["stable"] = gain.stable and rg.stable
@@ -232,12 +235,15 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
                 worst = max(g.poles, key=lambda p: p.real)
                 raise DesignFailure(f"{where} is unstable in closed loop ({axis}): pole "
                                     f"{worst.real:.4g}{worst.imag:+.4g}j", col, result)
-        if roll_model is not None and not bp["roll"]["sampled_radius"] < 1.0:
-            # the roll loop is fast enough for the servo lag and the sampling to break it (flown, such gains lose
-            # the roll axis), so the sampled loop is a stability condition here too
+        radius_key = "sampled_radius_delayed" if on_estimate else "sampled_radius"
+        if roll_model is not None and not bp["roll"][radius_key] < 1.0:
+            # the roll loop is fast enough for the servo lag and the sampling (and, on a navigation estimate, its
+            # sample of delay) to break it: flown, such gains lose the roll axis, so the sampled loop is a
+            # stability condition here
+            late = ", on an estimate one sample late" if on_estimate else ""
             raise DesignFailure(f"{where} is unstable in closed loop (roll, with the {servos.servo.tau * 1e3:g} ms servo "
-                                f"lag sampled at {SNIPPET_RATE_HZ:g} Hz): spectral radius "
-                                f"{bp['roll']['sampled_radius']:.4f}; lower the roll-rate weight", col, result)
+                                f"lag sampled at {SNIPPET_RATE_HZ:g} Hz{late}): spectral radius "
+                                f"{bp['roll'][radius_key]:.4f}; lower the roll-rate weight", col, result)
     timings["breakpoints"] = time.perf_counter() - t0
     result.roll_gains = list(cfg.gains.roll) if cfg.gains.roll is not None else None
     return result

@@ -107,12 +107,13 @@ def design_gain(reduced, linear, Q, R, python: str | None = None, breakpoint: di
     return GainDesign(K, poles, gm, pm)
 
 
-def sampled_radius(linear, K, time_constant: float, rate_hz: float) -> float:
+def sampled_radius(linear, K, time_constant: float, rate_hz: float, delay_samples: int = 0) -> float:
     """Spectral radius of the loop with a first-order servo lag, sampled at ``rate_hz`` (zero-order hold).
 
     The attitude subsystem is augmented with the servo, δ̇ = (u − δ)/τ, discretised with
     ``control.sample_system`` and closed with u = −K y at every sample; below 1 the sampled linear loop is
-    stable (rate limits and quantisation are not in it).
+    stable (rate limits and quantisation are not in it). With ``delay_samples`` = d the command uses the
+    measurement of d samples before, u_k = −K y_{k−d} (a controller that reads a navigation estimate a sample late).
     """
     import control
 
@@ -126,5 +127,16 @@ def sampled_radius(linear, K, time_constant: float, rate_hz: float) -> float:
     else:
         Aa, Ba, Ca = A, B, C
     sysd = control.sample_system(control.ss(Aa, Ba, Ca, np.zeros((Ca.shape[0], 1))), 1.0 / rate_hz, method="zoh")
-    closed = np.asarray(sysd.A) - np.asarray(sysd.B) @ K @ np.asarray(sysd.C)
+    Ad, Bd, Cd = np.asarray(sysd.A), np.asarray(sysd.B), np.asarray(sysd.C)
+    if delay_samples <= 0:
+        closed = Ad - Bd @ K @ Cd
+    else:
+        # state (x_k, y_{k−1}, ..., y_{k−d}): a shift register of the measurements
+        na, ny, d = Ad.shape[0], Cd.shape[0], int(delay_samples)
+        closed = np.zeros((na + d * ny, na + d * ny))
+        closed[:na, :na] = Ad
+        closed[:na, na + (d - 1) * ny:] = -Bd @ K
+        closed[na:na + ny, :na] = Cd
+        for j in range(1, d):
+            closed[na + j * ny:na + (j + 1) * ny, na + (j - 1) * ny:na + j * ny] = np.eye(ny)
     return float(np.abs(np.linalg.eigvals(closed)).max())

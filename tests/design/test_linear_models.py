@@ -141,3 +141,16 @@ def test_the_sampled_loop_check_is_the_continuous_one_as_the_rate_grows():
     for rate in (100.0, 1000.0):
         assert sampled_radius(lm, K, 0.0, rate) == pytest.approx(math.exp(-2.0 / rate), rel=2e-2)
     assert sampled_radius(lm, [[4000.0, 2000.0]], 0.0, 100.0) > 1.0        # too much gain for 100 Hz
+
+
+def test_a_sample_of_measurement_delay_is_the_closed_form_of_the_delayed_integrator():
+    from types import SimpleNamespace
+
+    from gncsim.design.synthesis import sampled_radius
+
+    # ẋ = u, u_k = −k x_{k−1}, zero-order hold T: z² − z + kT = 0, |z| = √(kT) for kT > 1/4
+    loop = SimpleNamespace(A_att=np.zeros((1, 1)), B_att=np.ones((1, 1)), C_att=np.ones((1, 1)))
+    T = 1.0 / 200.0
+    for k in (60.0, 150.0, 300.0):
+        assert sampled_radius(loop, [[k]], 0.0, 200.0, delay_samples=1) == pytest.approx(math.sqrt(k * T), rel=1e-9)
+        assert sampled_radius(loop, [[k]], 0.0, 200.0) == pytest.approx(abs(1.0 - k * T), rel=1e-9)
