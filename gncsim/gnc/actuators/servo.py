@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from scipy.linalg import expm
 
 __all__ = ["ServoBank", "DISPERSIBLE"]
@@ -107,10 +108,10 @@ class ServoBank:
         self._zeta = self._column(self.zeta, n, "damping")
         self._rate = self._column(self.rate_limit, n, "rate_limit")
         self._lim = self._column(self.max_deflection, n, "max_deflection")
-        # which closed form of the first-order model each flight's servo takes
-        self._ideal = self._tau == 0.0
-        self._free = ~self._ideal & ~np.isfinite(self._rate)
-        self._kinds = (bool(self._ideal.any()), bool(self._free.any()), bool((~self._ideal & ~self._free).any()))
+        # which closed form of the first-order model each flight's servo takes: 0 ideal (τ = 0), 1 free (no rate
+        # limit), 2 rate-limited
+        ideal = self._tau[:, 0] == 0.0
+        self._kind = np.where(ideal, 0, np.where(~np.isfinite(self._rate[:, 0]), 1, 2)).astype(np.int64)
         self._phi_cache = {}
         self.position = np.zeros((n, k))     # servo (motor side)
         self.rate = np.zeros((n, k))
@@ -124,37 +125,34 @@ class ServoBank:
 
     def set_command(self, command: np.ndarray) -> None:
         """Latch a new command (rad), held until the next call."""
-        c = np.asarray(command, dtype=float)
-        if self.resolution > 0.0:
-            c = np.round(c / self.resolution) * self.resolution
-        self.saturated = np.abs(c) > self._lim
-        c = np.clip(c, -self._lim, self._lim)
-        if self.deadband > 0.0:
-            c = np.where(np.abs(c - self.position) <= self.deadband, self.position, c)
-        self.command = c
+        c = np.ascontiguousarray(command, dtype=float)
+        self.command = np.empty(c.shape)
+        self.saturated = np.empty(c.shape, dtype=np.bool_)
+        _latch_command(c, self.position, self._lim, self.resolution, self.deadband, self.command, self.saturated)
 
     def advance(self, h: float) -> np.ndarray:
         """Integrate every servo over ``h`` seconds with the held command; returns the output shaft angle."""
         h = float(h)
         if h > 0.0:
-            self.effort += h * np.abs(self.output).sum(axis=1)      # the output held over the interval
-            self.saturation_time += h * self.saturated.any(axis=1)
+            if self.output.shape[1] < 8:
+                _account(h, self.output, self.saturated, self.effort, self.saturation_time)
+            else:                                   # numpy's pairwise sum from 8 terms on
+                self.effort += h * np.abs(self.output).sum(axis=1)
+                self.saturation_time += h * self.saturated.any(axis=1)
             if self.order == 1:
                 self._first_order(h)
             else:
                 steps = max(1, math.ceil(h / self.internal_dt - 1e-9))
                 sub = h / steps
-                for _ in range(steps):
-                    self._second_order(sub)
-        if self.backlash > 0.0:
-            half = 0.5 * self.backlash
-            self.output = np.clip(self.output, self.position - half, self.position + half)
-        else:
-            self.output = self.position.copy()
-        if self.output.size:
-            self.peak_deflection = np.maximum(self.peak_deflection, np.abs(self.output).max(axis=1))
-            self.peak_rate = np.maximum(self.peak_rate, np.abs(self.rate).max(axis=1))
-        return self.output
+                position, rate = np.empty(self.position.shape), np.empty(self.rate.shape)
+                _second_order(steps, sub, *self._phi(sub), self.position, self.rate, self.command, self._rate,
+                              self._lim, position, rate)
+                self.position, self.rate = position, rate
+        output = np.empty(self.position.shape)
+        _shaft(self.position, self.rate, self.output, output, 0.5 * self.backlash, self.backlash > 0.0,
+               self.peak_deflection, self.peak_rate)
+        self.output = output
+        return output
 
     def metrics(self, i: int = 0) -> dict:
         """Peak deflection (deg) and rate (deg/s), saturation time (s) and effort ∫Σ|δ|dt (deg·s) of flight ``i``."""
@@ -164,35 +162,12 @@ class ServoBank:
 
     # -------------------------------------------------------------- models
     def _first_order(self, h: float) -> None:
-        c, x0, R, tau = self.command, self.position, self._rate, self._tau
-        e0 = c - x0
-        ideal, free, limited = self._kinds
-        x = rate = None
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            if ideal:                                   # τ = 0: reaches the command within its rate limit
-                x = x0 + np.clip(e0, -R * h, R * h)
-                rate = (x - x0) / h
-            if free:                                    # no rate limit: exponential decay
-                xf = c - e0 * np.exp(-h / tau)
-                rf = (c - xf) / tau
-                x, rate = (xf, rf) if x is None else (np.where(self._free, xf, x), np.where(self._free, rf, rate))
-            if limited:                                 # slews at ±R while |c − δ| > Rτ, then decays
-                s = np.sign(e0)
-                band = R * tau                          # the error below which the servo is linear
-                slew = np.abs(e0) > band
-                t_slew = np.where(slew, (np.abs(e0) - band) / R, 0.0)
-                slewing = h <= t_slew
-                e_lin = np.where(slew, s * band, e0)                    # error when the linear part starts
-                x_lin = c - e_lin * np.exp(-(h - np.minimum(t_slew, h)) / tau)
-                xl = np.where(slewing, x0 + s * R * h, x_lin)
-                rl = np.where(slewing, s * R, (c - xl) / tau)
-                if x is None:
-                    x, rate = xl, rl
-                else:
-                    general = ~self._ideal & ~self._free
-                    x, rate = np.where(general, xl, x), np.where(general, rl, rate)
-        self.position = np.clip(x, -self._lim, self._lim)
-        self.rate = rate
+        # the exponentials are numpy's (the same values as the array expressions of the model had)
+        decay = np.exp(_first_order_exponent(h, self.command, self.position, self._rate, self._tau, self._kind))
+        position, rate = np.empty(self.position.shape), np.empty(self.rate.shape)
+        _first_order(h, self.command, self.position, self._rate, self._tau, self._lim, self._kind, decay,
+                     position, rate)
+        self.position, self.rate = position, rate
 
     def _phi(self, h: float) -> tuple:
         """The six coefficients of the exact step over ``h`` of every flight, (N, 1) each (one expm per distinct ω_n, ζ)."""
@@ -208,14 +183,144 @@ class ServoBank:
             self._phi_cache[h] = phi
         return phi
 
-    def _second_order(self, h: float) -> None:
-        p00, p01, p02, p10, p11, p12 = self._phi(h)
-        x0, v0, c = self.position, self.rate, self.command
-        x = p00 * x0 + p01 * v0 + p02 * c
-        v = p10 * x0 + p11 * v0 + p12 * c
-        R, lim = self._rate, self._lim
-        x = np.clip(x, x0 - R * h, x0 + R * h)      # the identity where there is no rate limit (R = ∞)
-        v = np.clip(v, -R, R)
-        pinned = ((x >= lim) & (v > 0.0)) | ((x <= -lim) & (v < 0.0))
-        self.position = np.clip(x, -lim, lim)
-        self.rate = np.where(pinned, 0.0, v)
+
+# ------------------------------------------------------------------ compiled steps (one pass over the batch)
+@njit(cache=True)
+def _clip(x, low, high):
+    """``np.clip`` of a number (NaN stays NaN)."""
+    if x < low:
+        return low
+    if x > high:
+        return high
+    return x
+
+
+@njit(cache=True)
+def _maximum(a, b):
+    """``np.maximum`` of two numbers (NaN wins)."""
+    if a != a or a >= b:
+        return a
+    return b
+
+
+@njit(cache=True)
+def _sign(x):
+    """``np.sign``: −1, 0 or 1, NaN for NaN."""
+    if x > 0.0:
+        return 1.0
+    if x < 0.0:
+        return -1.0
+    return x if x != x else 0.0
+
+
+@njit(cache=True)
+def _latch_command(c, position, lim, resolution, deadband, command, saturated):
+    """Resolution, deflection limit and deadband of the commands ``c`` ``(N, k)`` into ``command``, ``saturated``."""
+    for i in range(c.shape[0]):
+        limit = lim[i, 0]
+        for j in range(c.shape[1]):
+            x = c[i, j]
+            if resolution > 0.0:
+                x = np.round(x / resolution) * resolution
+            saturated[i, j] = abs(x) > limit
+            x = _clip(x, -limit, limit)
+            if deadband > 0.0 and abs(x - position[i, j]) <= deadband:
+                x = position[i, j]
+            command[i, j] = x
+
+
+@njit(cache=True)
+def _account(h, output, saturated, effort, saturation_time):
+    """Effort ∫Σ|δ|dt and saturation time over ``h`` of the output held and the saturation latched (in place)."""
+    for i in range(output.shape[0]):
+        total = 0.0
+        any_saturated = False
+        for j in range(output.shape[1]):
+            total += abs(output[i, j])
+            any_saturated = any_saturated or saturated[i, j]
+        effort[i] += h * total
+        saturation_time[i] += h * (1.0 if any_saturated else 0.0)
+
+
+@njit(cache=True)
+def _first_order_exponent(h, command, position, rate_limit, tau, kind):
+    """The exponent of the decay over ``h`` of every first-order servo (0 for an ideal one), ``(N, k)``."""
+    out = np.zeros(command.shape)
+    for i in range(command.shape[0]):
+        if kind[i] == 1:
+            for j in range(command.shape[1]):
+                out[i, j] = -h / tau[i, 0]
+        elif kind[i] == 2:
+            R, t = rate_limit[i, 0], tau[i, 0]
+            band = R * t
+            for j in range(command.shape[1]):
+                error = abs(command[i, j] - position[i, j])
+                t_slew = (error - band) / R if error > band else 0.0
+                out[i, j] = -(h - min(t_slew, h)) / t
+    return out
+
+
+@njit(cache=True)
+def _first_order(h, command, position, rate_limit, tau, lim, kind, decay, new_position, new_rate):
+    """First-order servos over ``h`` with the held command, in closed form (``decay`` = exp of the exponent)."""
+    for i in range(command.shape[0]):
+        R, t, limit = rate_limit[i, 0], tau[i, 0], lim[i, 0]
+        for j in range(command.shape[1]):
+            c, x0 = command[i, j], position[i, j]
+            e0 = c - x0
+            if kind[i] == 0:                            # τ = 0: reaches the command within its rate limit
+                x = x0 + _clip(e0, -R * h, R * h)
+                r = (x - x0) / h
+            elif kind[i] == 1:                          # no rate limit: exponential decay
+                x = c - e0 * decay[i, j]
+                r = (c - x) / t
+            else:                                       # slews at ±R while |c − δ| > Rτ, then decays
+                s = _sign(e0)
+                band = R * t                            # the error below which the servo is linear
+                slew = abs(e0) > band
+                t_slew = (abs(e0) - band) / R if slew else 0.0
+                e_lin = s * band if slew else e0        # error when the linear part starts
+                if h <= t_slew:
+                    x = x0 + s * R * h
+                    r = s * R
+                else:
+                    x = c - e_lin * decay[i, j]
+                    r = (c - x) / t
+            new_position[i, j] = _clip(x, -limit, limit)
+            new_rate[i, j] = r
+
+
+@njit(cache=True)
+def _second_order(steps, h, p00, p01, p02, p10, p11, p12, position, rate, command, rate_limit, lim, new_position,
+                  new_rate):
+    """``steps`` exact sub-steps of ``h`` of the second-order servos, the limits applied after each."""
+    for i in range(command.shape[0]):
+        R, limit = rate_limit[i, 0], lim[i, 0]
+        for j in range(command.shape[1]):
+            x0, v0, c = position[i, j], rate[i, j], command[i, j]
+            for _ in range(steps):
+                x = p00[i, 0] * x0 + p01[i, 0] * v0 + p02[i, 0] * c
+                v = p10[i, 0] * x0 + p11[i, 0] * v0 + p12[i, 0] * c
+                x = _clip(x, x0 - R * h, x0 + R * h)    # the identity where there is no rate limit (R = ∞)
+                v = _clip(v, -R, R)
+                pinned = (x >= limit and v > 0.0) or (x <= -limit and v < 0.0)
+                x0 = _clip(x, -limit, limit)
+                v0 = 0.0 if pinned else v
+            new_position[i, j] = x0
+            new_rate[i, j] = v0
+
+
+@njit(cache=True)
+def _shaft(position, rate, output, new_output, half_play, backlash, peak_deflection, peak_rate):
+    """The output shaft through the backlash into ``new_output``; the peaks of |δ| and |δ̇| (in place)."""
+    for i in range(position.shape[0]):
+        peak, fastest = 0.0, 0.0
+        for j in range(position.shape[1]):
+            x = position[i, j]
+            out = _clip(output[i, j], x - half_play, x + half_play) if backlash else x
+            new_output[i, j] = out
+            peak = abs(out) if j == 0 else _maximum(peak, abs(out))
+            fastest = abs(rate[i, j]) if j == 0 else _maximum(fastest, abs(rate[i, j]))
+        if position.shape[1]:
+            peak_deflection[i] = _maximum(peak_deflection[i], peak)
+            peak_rate[i] = _maximum(peak_rate[i], fastest)

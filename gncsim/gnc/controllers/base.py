@@ -22,7 +22,7 @@ from numba import njit
 from ...flight.truth import PlantTruth
 from ..blocks import Block
 from ..messages import ControlCommand, NavEstimate
-from .signals import SIGNALS, measure
+from .signals import SIGNALS, SignalMeter
 from .window import ActivationWindow
 
 __all__ = ["ControllerBlock", "AXIS_INDEX", "check_signals", "check_axes", "body_x_axis"]
@@ -116,6 +116,10 @@ class ControllerBlock(Block):
     def reset_law(self, n: int) -> None:
         """Reset the law's state for ``n`` flights (subclasses)."""
 
+    def signal_names(self) -> tuple[str, ...]:
+        """The signals :meth:`law` reads (only these are computed at each sample; subclasses narrow it)."""
+        return SIGNALS
+
     def law(self, t: float, signals: dict, active: np.ndarray) -> np.ndarray:
         """The command ``(N, 3)`` from the signals; rows where ``active`` is False are zeroed afterwards."""
         raise NotImplementedError
@@ -125,8 +129,10 @@ class ControllerBlock(Block):
         state = np.asarray(inputs["estimate"].state, dtype=float)
         if self._reference_q is None:
             self._reference_q = state[:, 6:10].copy()
-        active = self.window.update(t, inputs["truth"], state)
-        signals = measure(state, self._reference_q)
+            self._meter = SignalMeter(self._reference_q, self.signal_names())
+        self._meter.update(state)
+        active = self.window.update(t, inputs["truth"], state, self._meter.vertical_velocity)
+        signals = self._meter.as_dict()
         cmd = np.asarray(self.law(t, signals, active), dtype=float)
         cmd = np.where(active[:, None], cmd, 0.0)
         self.last_active = active

@@ -72,6 +72,10 @@ class LQRController(ControllerBlock):
             raise ValueError(f"control.lqr found no stabilising gain for (A, B, Q, R): {exc}") from None
         self.K = np.asarray(K, dtype=float)
 
+    def signal_names(self):
+        """The states x."""
+        return tuple(self.states)
+
     def law(self, t, signals, active):
         """u = −K (x − x_ref), limited."""
         x = np.column_stack([signals[s] for s in self.states])

@@ -114,6 +114,10 @@ class LTIController(ControllerBlock):
         """Zero the controller's state."""
         self.x = np.zeros((n, self.Phi.shape[0]))
 
+    def signal_names(self):
+        """The signals y of the errors."""
+        return tuple(self.signals_in)
+
     def law(self, t, signals, active):
         """y = C x + D e, then x ← Φ x + Γ e (where the window is open)."""
         e = self.setpoint - np.column_stack([signals[s] for s in self.signals_in])

@@ -19,9 +19,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from .base import AXIS_INDEX, ControllerBlock, check_signals
-from .signals import RATE_OF
+from .signals import RATE_OF, SIGNAL_INDEX, signal_table
 
 __all__ = ["PIDController", "PIDLoop"]
 
@@ -92,39 +93,83 @@ class PIDController(ControllerBlock):
         if len(set(axes)) != len(axes):
             raise ValueError(f"two PID loops drive the same axis ({axes})")
 
+    def signal_names(self):
+        """Each loop's signal, and the rate of an angle signal (its derivative)."""
+        names = [lp.signal for lp in self.loops] + [RATE_OF[lp.signal] for lp in self.loops if lp.signal in RATE_OF]
+        return tuple(dict.fromkeys(names))
+
     def reset_law(self, n):
         """Zero the integrators and the derivative filters."""
         k = len(self.loops)
-        for lp in self.loops:
-            for key in ("kp", "ki", "kd"):
+        self._gains = np.empty((n, k, 3))           # kp, ki, kd of every flight and loop (contract C3)
+        for j, lp in enumerate(self.loops):
+            for g, key in enumerate(("kp", "ki", "kd")):
                 gain = getattr(lp, key)
                 if np.ndim(gain) and np.shape(gain) != (n,):
                     raise ValueError(f"PID {key} of the {lp.axis} loop has {np.size(gain)} values for a batch of {n} flights")
+                self._gains[:, j, g] = gain
+        self._signal = np.array([SIGNAL_INDEX[lp.signal] for lp in self.loops], dtype=np.int64)
+        self._rate_signal = np.array([SIGNAL_INDEX[RATE_OF[lp.signal]] if lp.signal in RATE_OF else -1
+                                      for lp in self.loops], dtype=np.int64)
+        self._column = np.array([lp.column for lp in self.loops], dtype=np.int64)
+        self._setpoint = np.array([lp.setpoint for lp in self.loops])
+        self._limit = np.array([lp.limit for lp in self.loops])
+        self._tf = np.array([lp.tf for lp in self.loops])
         self.integral = np.zeros((n, k))
         self.rate_f = np.zeros((n, k))
         self.prev = np.full((n, k), np.nan)
         self.saturated = np.zeros((n, k), dtype=bool)
 
     def law(self, t, signals, active):
-        """One PID sample per loop, vectorised over the flights."""
+        """One PID sample per loop, vectorised over the flights (one compiled pass)."""
         out = np.zeros((active.shape[0], 3))
-        for j, lp in enumerate(self.loops):
-            y = signals[lp.signal]
-            e = lp.setpoint - y
-            if lp.signal in RATE_OF:
-                ydot = signals[RATE_OF[lp.signal]]
-            else:
-                prev = np.where(np.isnan(self.prev[:, j]), y, self.prev[:, j])
-                ydot = (lp.tf * self.rate_f[:, j] + (y - prev)) / (lp.tf + self.dt)
-                self.rate_f[:, j] = np.where(active, ydot, 0.0)
-                self.prev[:, j] = np.where(active, y, np.nan)
-            p_d = lp.kp * e - lp.kd * ydot
-            u_try = p_d + lp.ki * (self.integral[:, j] + e * self.dt)
-            winding = (np.abs(u_try) > lp.limit) & (np.sign(e * lp.ki) == np.sign(u_try))
-            integrate = active & ~winding
-            self.integral[:, j] = np.where(integrate, self.integral[:, j] + e * self.dt,
-                                           np.where(active, self.integral[:, j], 0.0))
-            u = p_d + lp.ki * self.integral[:, j]
-            self.saturated[:, j] = active & (np.abs(u) > lp.limit)
-            out[:, lp.column] = np.clip(u, -lp.limit, lp.limit)
+        _pid(signal_table(signals, active.shape[0]), np.ascontiguousarray(active), self.dt, self._gains, self._signal, self._rate_signal,
+             self._column, self._setpoint, self._limit, self._tf, self.integral, self.rate_f, self.prev,
+             self.saturated, out)
         return out
+
+
+@njit(cache=True)
+def _sign(x):
+    """``np.sign``: −1, 0 or 1, NaN for NaN."""
+    if x > 0.0:
+        return 1.0
+    if x < 0.0:
+        return -1.0
+    return x if x != x else 0.0
+
+
+@njit(cache=True)
+def _pid(values, active, dt, gains, signal, rate_signal, column, setpoint, limit, tf, integral, rate_f, prev,
+         saturated, out):
+    """Every loop of every flight at one sample (the module's law; the loop state in place, ``out`` ``(N, 3)``)."""
+    for i in range(values.shape[0]):
+        on = active[i]
+        for j in range(signal.shape[0]):
+            kp, ki, kd = gains[i, j, 0], gains[i, j, 1], gains[i, j, 2]
+            y = values[i, signal[j]]
+            e = setpoint[j] - y
+            if rate_signal[j] >= 0:                 # an angle: its rate from the estimate
+                ydot = values[i, rate_signal[j]]
+            else:                                   # a rate: filtered backward difference
+                p = prev[i, j]
+                if p != p:
+                    p = y
+                ydot = (tf[j] * rate_f[i, j] + (y - p)) / (tf[j] + dt)
+                rate_f[i, j] = ydot if on else 0.0
+                prev[i, j] = y if on else math.nan
+            p_d = kp * e - kd * ydot
+            u_try = p_d + ki * (integral[i, j] + e * dt)
+            winding = abs(u_try) > limit[j] and _sign(e * ki) == _sign(u_try)
+            if on and not winding:
+                integral[i, j] = integral[i, j] + e * dt
+            elif not on:
+                integral[i, j] = 0.0
+            u = p_d + ki * integral[i, j]
+            lim = limit[j]
+            saturated[i, j] = on and abs(u) > lim
+            if u < -lim:
+                u = -lim
+            elif u > lim:
+                u = lim
+            out[i, column[j]] = u

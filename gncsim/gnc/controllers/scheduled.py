@@ -112,6 +112,10 @@ class ScheduledController(ControllerBlock):
         self.fraction = v_acc / self.schedule.total_velocity
         return super().step(t, inputs)
 
+    def signal_names(self):
+        """The schedule's states x."""
+        return tuple(self.states)
+
     def law(self, t, signals, active):
         """u = u_ref(f) − K(f)(x − x_ref(f)) per flight, clipped to the output limit."""
         x = np.stack([signals[s] for s in self.states], axis=1)

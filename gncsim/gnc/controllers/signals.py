@@ -18,9 +18,12 @@ q_IB, ω_B, m):
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
-__all__ = ["SIGNALS", "RATE_OF", "dcm_bi_batch", "measure"]
+import numpy as np
+from numba import njit
+
+__all__ = ["SIGNALS", "RATE_OF", "dcm_bi_batch", "measure", "SignalMeter", "Signals", "signal_table"]
 
 #: Signal names a controller can read.
 SIGNALS = ("roll_rate", "pitch_rate", "yaw_rate", "roll_angle", "pitch_angle", "yaw_angle")
@@ -28,33 +31,141 @@ SIGNALS = ("roll_rate", "pitch_rate", "yaw_rate", "roll_angle", "pitch_angle", "
 #: The rate of each angle signal (its derivative, exactly or for a small tilt).
 RATE_OF = {"roll_angle": "roll_rate", "pitch_angle": "pitch_rate", "yaw_angle": "yaw_rate"}
 
+#: Column of each signal in :attr:`SignalMeter.values`.
+SIGNAL_INDEX = {name: j for j, name in enumerate(SIGNALS)}
+
+
+class Signals(dict):
+    """The signals of one sample by name, ``{name: (N,)}``, with the table they are columns of.
+
+    Attributes
+    ----------
+    table : ndarray (N, 6)
+        The signals in the order of :data:`SIGNALS`.
+    """
+
+    def __init__(self, table: np.ndarray):
+        super().__init__((name, table[:, j]) for j, name in enumerate(SIGNALS))
+        self.table = table
+
+
+def signal_table(signals, n: int) -> np.ndarray:
+    """The ``(N, 6)`` table of signals given by name (:class:`Signals` or any mapping; absent ones are 0)."""
+    table = getattr(signals, "table", None)
+    if table is not None:
+        return table
+    table = np.zeros((n, len(SIGNALS)))
+    for j, name in enumerate(SIGNALS):
+        if name in signals:
+            table[:, j] = signals[name]
+    return table
+
+
+@njit(cache=True)
+def _dcm_bi_into(q, c):
+    """C_BI of eq. (6) of every row of ``q`` ``(N, 4)`` into ``c`` ``(N, 3, 3)`` (the unit quaternion first)."""
+    for i in range(q.shape[0]):
+        q0, q1, q2, q3 = q[i, 0], q[i, 1], q[i, 2], q[i, 3]
+        norm = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        q0, q1, q2, q3 = q0 / norm, q1 / norm, q2 / norm, q3 / norm
+        c[i, 0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+        c[i, 0, 1] = 2.0 * (q1 * q2 + q0 * q3)
+        c[i, 0, 2] = 2.0 * (q1 * q3 - q0 * q2)
+        c[i, 1, 0] = 2.0 * (q1 * q2 - q0 * q3)
+        c[i, 1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+        c[i, 1, 2] = 2.0 * (q2 * q3 + q0 * q1)
+        c[i, 2, 0] = 2.0 * (q1 * q3 + q0 * q2)
+        c[i, 2, 1] = 2.0 * (q2 * q3 - q0 * q1)
+        c[i, 2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+
 
 def dcm_bi_batch(q: np.ndarray) -> np.ndarray:
     """C_BI of eq. (6) for every quaternion ``(N, 4)`` (scalar first): inertial → body, ``(N, 3, 3)``."""
-    q = np.asarray(q, dtype=float)
-    q = q / np.linalg.norm(q, axis=1, keepdims=True)
-    q0, q1, q2, q3 = q.T
+    q = np.ascontiguousarray(q, dtype=float)
     c = np.empty((q.shape[0], 3, 3))
-    c[:, 0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-    c[:, 0, 1] = 2 * (q1 * q2 + q0 * q3)
-    c[:, 0, 2] = 2 * (q1 * q3 - q0 * q2)
-    c[:, 1, 0] = 2 * (q1 * q2 - q0 * q3)
-    c[:, 1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-    c[:, 1, 2] = 2 * (q2 * q3 + q0 * q1)
-    c[:, 2, 0] = 2 * (q1 * q3 + q0 * q2)
-    c[:, 2, 1] = 2 * (q2 * q3 - q0 * q1)
-    c[:, 2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+    _dcm_bi_into(q, c)
     return c
+
+
+@njit(cache=True)
+def _measure(state, values, c, y, x, vertical):
+    """One pass over the estimates ``(N, 14)``: the rates into ``values``, C_BI into ``c``, the atan2 arguments of
+    the tilt angles into columns 1-2 of ``y`` and ``x``, and the ENU vertical velocity (C_BIᵀ v_B)_z."""
+    for i in range(state.shape[0]):
+        values[i, 0] = state[i, 10]
+        values[i, 1] = state[i, 11]
+        values[i, 2] = state[i, 12]
+        q0, q1, q2, q3 = state[i, 6], state[i, 7], state[i, 8], state[i, 9]
+        norm = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        q0, q1, q2, q3 = q0 / norm, q1 / norm, q2 / norm, q3 / norm
+        c[i, 0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+        c[i, 0, 1] = 2.0 * (q1 * q2 + q0 * q3)
+        c[i, 0, 2] = 2.0 * (q1 * q3 - q0 * q2)
+        c[i, 1, 0] = 2.0 * (q1 * q2 - q0 * q3)
+        c[i, 1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+        c[i, 1, 2] = 2.0 * (q2 * q3 + q0 * q1)
+        c[i, 2, 0] = 2.0 * (q1 * q3 + q0 * q2)
+        c[i, 2, 1] = 2.0 * (q2 * q3 - q0 * q1)
+        c[i, 2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+        y[i, 1] = c[i, 2, 2]          # pitch: atan2(u_z, u_x), u_B = C_BI (0, 0, 1)
+        x[i, 1] = c[i, 0, 2]
+        y[i, 2] = -c[i, 1, 2]         # yaw: atan2(-u_y, u_x)
+        x[i, 2] = c[i, 0, 2]
+        vertical[i] = c[i, 0, 2] * state[i, 3] + c[i, 1, 2] * state[i, 4] + c[i, 2, 2] * state[i, 5]
+
+
+class SignalMeter:
+    """The signals of a batch of estimates, each computed once per sample (one compiled pass over the batch).
+
+    Parameters
+    ----------
+    reference_q : ndarray (N, 4)
+        The reference attitudes of the roll angle (the first estimate the controller saw).
+    names : sequence of str
+        The signals wanted; the angles are evaluated only when one of them is wanted.
+
+    Attributes
+    ----------
+    values : ndarray (N, 6)
+        After :meth:`update`: the signals in the order of :data:`SIGNALS` (the columns not wanted are 0).
+    vertical_velocity : ndarray (N,)
+        After :meth:`update`: the ENU vertical velocity of the estimate, m/s (the third row of C_BIᵀ v_B), for
+        the activation window's apogee.
+    """
+
+    def __init__(self, reference_q: np.ndarray, names=SIGNALS):
+        names = set(names)
+        self._roll = "roll_angle" in names
+        self._tilt = bool(names & {"pitch_angle", "yaw_angle"})
+        # C_BI(q_ref)ᵀ, as the view the product below has always used
+        self._reference_t = np.transpose(dcm_bi_batch(reference_q), (0, 2, 1))
+
+    def update(self, state: np.ndarray) -> np.ndarray:
+        """Every wanted signal of estimated states ``(N, 14)``; returns :attr:`values`."""
+        state = np.ascontiguousarray(state, dtype=float)
+        n = state.shape[0]
+        values = np.zeros((n, 6))
+        c = np.empty((n, 3, 3))
+        y = np.zeros((n, 3))
+        x = np.zeros((n, 3))
+        self.vertical_velocity = np.empty(n)
+        _measure(state, values, c, y, x, self.vertical_velocity)
+        if self._roll:                                    # C = C_BI(q) C_BI(q_ref)ᵀ: φ = atan2(C₂₃, C₂₂)
+            rel = c @ self._reference_t
+            y[:, 0] = rel[:, 1, 2]
+            x[:, 0] = rel[:, 1, 1]
+        if self._roll or self._tilt:
+            values[:, 3:6] = np.arctan2(y, x)
+        self.values = values
+        return values
+
+    def as_dict(self) -> Signals:
+        """:attr:`values` by signal name, ``{name: (N,)}``."""
+        return Signals(self.values)
 
 
 def measure(state: np.ndarray, reference_q: np.ndarray) -> dict[str, np.ndarray]:
     """Every signal of :data:`SIGNALS` from estimated states ``(N, 14)`` and reference attitudes ``(N, 4)``."""
-    state = np.asarray(state, dtype=float)
-    c = dcm_bi_batch(state[:, 6:10])
-    rel = c @ np.transpose(dcm_bi_batch(reference_q), (0, 2, 1))
-    up = c[:, :, 2]                                   # C_BI (0, 0, 1)
-    return {
-        "roll_rate": state[:, 10].copy(), "pitch_rate": state[:, 11].copy(), "yaw_rate": state[:, 12].copy(),
-        "roll_angle": np.arctan2(rel[:, 1, 2], rel[:, 1, 1]),
-        "pitch_angle": np.arctan2(up[:, 2], up[:, 0]), "yaw_angle": np.arctan2(-up[:, 1], up[:, 0]),
-    }
+    meter = SignalMeter(reference_q)
+    meter.update(state)
+    return {name: values.copy() for name, values in meter.as_dict().items()}

@@ -95,6 +95,10 @@ class UserController(ControllerBlock):
         except Exception as exc:
             raise RuntimeError(f"{self.path}.command raised {type(exc).__name__} at t = {t:.4f} s: {exc}") from None
 
+    def signal_names(self):
+        """None: the class reads the estimate itself."""
+        return ()
+
     def law(self, t, signals, active):
         """Call the class: once for the batch, or once per flight whose window is open."""
         n = active.shape[0]

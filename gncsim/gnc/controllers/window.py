@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from ...dynamics import layout as L
 
@@ -21,6 +22,9 @@ __all__ = ["ActivationWindow", "EVENTS"]
 
 #: Named events.
 EVENTS = ("liftoff", "rail_exit", "burnout", "apogee")
+
+# Event codes of the compiled latch: the named events in order, then time and altitude.
+_TIME, _ALTITUDE = len(EVENTS), len(EVENTS) + 1
 
 
 def _check(event, what: str):
@@ -52,6 +56,10 @@ class ActivationWindow:
     def __init__(self, enable="rail_exit", disable="apogee"):
         self.enable = _check(enable, "enable")
         self.disable = _check(disable, "disable")
+        events = (self.enable, self.disable)
+        self._codes = _code(self.enable) + _code(self.disable)
+        self._uses_apogee = "apogee" in events
+        self._uses_altitude = any(isinstance(e, tuple) and e[0] == "altitude" for e in events)
         self.reset(1)
 
     def reset(self, n: int) -> None:
@@ -60,29 +68,64 @@ class ActivationWindow:
         self.closed = np.zeros(n, dtype=bool)
         self._past_rail = np.zeros(n, dtype=bool)
 
-    def _happened(self, event, t, truth, state) -> np.ndarray:
-        phase = truth.phase
-        if event == "liftoff":
-            return (phase >= L.RAIL) & (phase != L.FAILED)
-        if event == "rail_exit":
-            return (phase >= L.POWERED) & (phase != L.FAILED)
-        if event == "burnout":
-            return (phase >= L.COAST) & (phase != L.FAILED)
-        if event == "apogee":
-            c2 = _vertical_velocity(state)
-            return self._past_rail & (c2 <= 0.0) | (phase >= L.DESCENT)
-        key, value = event
-        if key == "time":
-            return np.full(phase.shape, t >= value - 1e-12)
-        ground = truth.position_enu[:, 2] - truth.altitude_agl
-        return self._past_rail & (state[:, 2] - ground >= value)
+    def update(self, t: float, truth, state: np.ndarray, vertical_velocity: np.ndarray | None = None) -> np.ndarray:
+        """Latch the events at ``t``; whether each flight's controller acts now, ``(N,)`` bool.
 
-    def update(self, t: float, truth, state: np.ndarray) -> np.ndarray:
-        """Latch the events at ``t``; whether each flight's controller acts now, ``(N,)`` bool."""
-        self._past_rail |= (truth.phase >= L.POWERED) & (truth.phase != L.FAILED)
-        self.opened |= self._happened(self.enable, t, truth, state)
-        self.closed |= self.opened & self._happened(self.disable, t, truth, state)
-        return self.opened & ~self.closed & (truth.phase < L.DESCENT)
+        ``vertical_velocity`` is the estimate's ENU vertical velocity ``(N,)`` when the caller has it (the
+        controllers' :class:`~gncsim.gnc.controllers.signals.SignalMeter`); otherwise it is computed here.
+        """
+        state = np.asarray(state, dtype=float)
+        n = state.shape[0]
+        if not self._uses_apogee:
+            vertical_velocity = np.zeros(n)
+        elif vertical_velocity is None:
+            vertical_velocity = _vertical_velocity(state)
+        if self._uses_altitude:
+            height = state[:, 2] - (truth.position_enu[:, 2] - truth.altitude_agl)
+        else:
+            height = np.zeros(n)
+        enable, enable_value, disable, disable_value = self._codes
+        active = np.empty(n, dtype=np.bool_)
+        _latch(float(t), np.asarray(truth.phase), np.asarray(vertical_velocity, dtype=float),
+               np.asarray(height, dtype=float), enable, enable_value, disable, disable_value,
+               self._past_rail, self.opened, self.closed, active)
+        return active
+
+
+def _code(event) -> tuple[int, float]:
+    """The compiled latch's code and value of a checked event."""
+    if isinstance(event, str):
+        return EVENTS.index(event), 0.0
+    key, value = event
+    return (_TIME if key == "time" else _ALTITUDE), value
+
+
+@njit(cache=True)
+def _event_happened(code, value, t, phase, vertical, height, past_rail):
+    if code == 0:                                     # liftoff
+        return phase >= L.RAIL and phase != L.FAILED
+    if code == 1:                                     # rail_exit
+        return phase >= L.POWERED and phase != L.FAILED
+    if code == 2:                                     # burnout
+        return phase >= L.COAST and phase != L.FAILED
+    if code == 3:                                     # apogee
+        return (past_rail and vertical <= 0.0) or phase >= L.DESCENT
+    if code == _TIME:
+        return t >= value - 1e-12
+    return past_rail and height >= value             # altitude above the site
+
+
+@njit(cache=True)
+def _latch(t, phase, vertical, height, enable, enable_value, disable, disable_value, past_rail, opened, closed,
+           active):
+    """The window of every flight at ``t`` (in place: past rail, opened, closed; ``active`` out)."""
+    for i in range(phase.shape[0]):
+        p = phase[i]
+        past_rail[i] = past_rail[i] or (p >= L.POWERED and p != L.FAILED)
+        opened[i] = opened[i] or _event_happened(enable, enable_value, t, p, vertical[i], height[i], past_rail[i])
+        closed[i] = closed[i] or (opened[i] and _event_happened(disable, disable_value, t, p, vertical[i],
+                                                                height[i], past_rail[i]))
+        active[i] = opened[i] and not closed[i] and p < L.DESCENT
 
 
 def _vertical_velocity(state: np.ndarray) -> np.ndarray:
