@@ -15,7 +15,7 @@ def axis_command(block, message: ControlCommand, n: int) -> np.ndarray:
     if values.ndim != 2 or values.shape != (n, 3):
         raise RuntimeError(f"actuator {block.name!r} ({type(block).__name__}) expects a roll/pitch/yaw command of "
                            f"shape ({n}, 3), got {values.shape}")
-    if not np.all(np.isfinite(values)):
+    if not np.isfinite(values).all():
         raise RuntimeError(f"actuator {block.name!r} ({type(block).__name__}) received a non-finite command")
     return values
 

@@ -127,6 +127,11 @@ class FinServoActuator(Block):
         self.servo.reset(int(n), self.panels.size)
         self._n = int(n)
         self._t = 0.0
+        # the hinge moments and loads when the loop gives no panel loads: NaN, shared by the messages (read-only)
+        self._no_hinge = np.full((self._n, self.panels.size), np.nan)
+        self._no_loads = np.full((self._n, 6), np.nan)
+        self._no_hinge.flags.writeable = False
+        self._no_loads.flags.writeable = False
 
     def step(self, t, inputs):
         """Integrate the servos to ``t`` with the held command, then latch the new mixed command."""
@@ -139,12 +144,12 @@ class FinServoActuator(Block):
         truth = inputs.get("truth")
         normal = getattr(truth, "fin_normal_force", None)
         if normal is None:
-            hinge = np.full(out.shape, np.nan)
-            fm = np.full((self._n, 6), np.nan)
+            hinge, fm = self._no_hinge, self._no_loads
         else:
             hinge = hinge_moment(normal[:, self.panels], truth.fin_cp_station[:, self.panels], self.hinge_station)
             fm = truth.fin_deflection_force_moment[:, self.panels].sum(axis=1)
-        state = FinServoState(t, commanded=self.servo.command, actual=out.copy(), rate=self.servo.rate.copy(),
+        # the servo's arrays are new at every sample (never written in place), so the messages keep them as they are
+        state = FinServoState(t, commanded=self.servo.command, actual=out, rate=self.servo.rate,
                               saturated=self.servo.saturated, hinge_moment=hinge, force_moment=fm)
         return {"deflections": FinDeflections(t, delta), "state": state}
 

@@ -86,7 +86,7 @@ class ThrustVectorControl(Block):
         truth = inputs["truth"]
         thrust = truth.thrust if truth.thrust is not None else np.zeros(self._n)
         fm = gimbal_force_moment(thrust, angles[:, 0], angles[:, 1], self.nozzle_station - truth.xcg)
-        state = GimbalState(t, commanded=self.servo.command, actual=angles.copy(), rate=self.servo.rate.copy(),
+        state = GimbalState(t, commanded=self.servo.command, actual=angles, rate=self.servo.rate,
                             saturated=self.servo.saturated, force_moment=fm.copy())
         return {"force_moment": BodyForceMoment(t, fm), "state": state}
 

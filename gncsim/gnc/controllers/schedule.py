@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 from pydantic import ValidationError
 
 from ...errors import GncsimInputError
@@ -69,10 +70,46 @@ class GainSchedule:
 
     def at(self, f) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """x_ref ``(N, n)``, u_ref ``(N, m)`` and K ``(N, m, n)`` at velocity fractions ``f`` ``(N,)``."""
-        lo, hi, w = self.weights(np.atleast_1d(f))
-        mix = lambda a: (1.0 - w).reshape((-1,) + (1,) * (a.ndim - 1)) * a[lo] \
-            + w.reshape((-1,) + (1,) * (a.ndim - 1)) * a[hi]  # noqa: E731
-        return mix(self.x_ref), mix(self.u_ref), mix(self.K)
+        f = np.ascontiguousarray(np.atleast_1d(np.asarray(f, dtype=float)))
+        x_ref = np.empty((f.shape[0],) + self.x_ref.shape[1:])
+        u_ref = np.empty((f.shape[0],) + self.u_ref.shape[1:])
+        gain = np.empty((f.shape[0],) + self.K.shape[1:])
+        _interpolate(f, np.ascontiguousarray(self.fractions, dtype=float), np.ascontiguousarray(self.x_ref, dtype=float),
+                     np.ascontiguousarray(self.u_ref, dtype=float), np.ascontiguousarray(self.K, dtype=float),
+                     x_ref, u_ref, gain)
+        return x_ref, u_ref, gain
+
+
+@njit(cache=True)
+def _interpolate(f, fractions, x_ref, u_ref, gain, out_x, out_u, out_gain):
+    """:meth:`GainSchedule.at` in one pass: (1 − w) a[lo] + w a[hi] of every array, w as in :meth:`~GainSchedule.weights`."""
+    size = fractions.shape[0]
+    for i in range(f.shape[0]):
+        fi = f[i]
+        if size == 1:
+            lo, hi, w = 0, 0, 0.0
+        else:
+            if fi != fi:                                # NaN sorts last (np.searchsorted)
+                hi = size
+            else:
+                hi = 0
+                while hi < size and fractions[hi] <= fi:
+                    hi += 1
+            hi = min(max(hi, 1), size - 1)
+            lo = hi - 1
+            w = (fi - fractions[lo]) / (fractions[hi] - fractions[lo])
+            if w < 0.0:
+                w = 0.0
+            elif w > 1.0:
+                w = 1.0
+        v = 1.0 - w
+        for a in range(x_ref.shape[1]):
+            out_x[i, a] = v * x_ref[lo, a] + w * x_ref[hi, a]
+        for a in range(u_ref.shape[1]):
+            out_u[i, a] = v * u_ref[lo, a] + w * u_ref[hi, a]
+        for a in range(gain.shape[1]):
+            for b in range(gain.shape[2]):
+                out_gain[i, a, b] = v * gain[lo, a, b] + w * gain[hi, a, b]
 
 
 def _error(message, file, lines, path) -> GncsimInputError:

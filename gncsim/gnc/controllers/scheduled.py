@@ -22,11 +22,13 @@ import math
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from ...dynamics import layout as L
 from ...flight.truth import PlantTruth
 from ..messages import ImuSample, NavEstimate
 from .base import ControllerBlock, check_axes, check_signals
+from .signals import SIGNAL_INDEX, signal_table
 from .schedule import GainSchedule, load_schedule, schedule_from_data
 
 __all__ = ["ScheduledController", "AccumulatedVelocity", "SPECIFIC_FORCE_SOURCES"]
@@ -49,13 +51,25 @@ class AccumulatedVelocity:
 
         The first sample of a flight after lift-off starts its integral (nothing is added for it).
         """
-        s = np.linalg.norm(np.asarray(specific_force, dtype=float), axis=1)
-        started = flying & ~np.isnan(self._last_t)
-        dt = np.where(started, t - np.nan_to_num(self._last_t), 0.0)
-        self.value = self.value + np.where(started, 0.5 * (s + self._last_f) * dt, 0.0)
-        self._last_t = np.where(flying, t, self._last_t)
-        self._last_f = np.where(flying, s, self._last_f)
+        value, last_t, last_f = np.empty_like(self.value), np.empty_like(self._last_t), np.empty_like(self._last_f)
+        _accumulate(float(t), np.ascontiguousarray(specific_force, dtype=float), np.ascontiguousarray(flying),
+                    self.value, self._last_t, self._last_f, value, last_t, last_f)
+        self.value, self._last_t, self._last_f = value, last_t, last_f
         return self.value
+
+
+@njit(cache=True)
+def _accumulate(t, specific_force, flying, value, last_t, last_f, new_value, new_last_t, new_last_f):
+    """One trapezoid of ‖f_B‖ per flying flight since its last sample (the first sample after lift-off adds none)."""
+    for i in range(value.shape[0]):
+        f0, f1, f2 = specific_force[i, 0], specific_force[i, 1], specific_force[i, 2]
+        s = math.sqrt(f0 * f0 + f1 * f1 + f2 * f2)
+        if flying[i] and last_t[i] == last_t[i]:
+            new_value[i] = value[i] + 0.5 * (s + last_f[i]) * (t - last_t[i])
+        else:
+            new_value[i] = value[i] + 0.0
+        new_last_t[i] = t if flying[i] else last_t[i]
+        new_last_f[i] = s if flying[i] else last_f[i]
 
 
 class ScheduledController(ControllerBlock):
@@ -85,6 +99,7 @@ class ScheduledController(ControllerBlock):
             raise ValueError(f"schedule must be a GainSchedule, a file path or its data, got {type(schedule).__name__}")
         self.schedule = schedule
         self.states = check_signals(schedule.states, "states")
+        self._state_columns = np.array([SIGNAL_INDEX[s] for s in self.states], dtype=np.int64)
         self.columns = check_axes(schedule.axes)
         if specific_force not in SPECIFIC_FORCE_SOURCES:
             raise ValueError(f"specific_force must be imu or truth, got {specific_force!r}")
@@ -118,7 +133,7 @@ class ScheduledController(ControllerBlock):
 
     def law(self, t, signals, active):
         """u = u_ref(f) − K(f)(x − x_ref(f)) per flight, clipped to the output limit."""
-        x = np.stack([signals[s] for s in self.states], axis=1)
+        x = signal_table(signals, active.shape[0])[:, self._state_columns]
         x_ref, u_ref, gain = self.schedule.at(self.fraction)
         u = u_ref - np.einsum("nij,nj->ni", gain, x - x_ref)
         out = np.zeros((active.shape[0], 3))
