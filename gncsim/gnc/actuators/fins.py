@@ -119,6 +119,7 @@ class FinServoActuator(Block):
                 raise ValueError("hinge_station must be finite")
         #: the flight loop must give the plant's per-panel loads (hinge moments, control force and moment)
         self.needs_fin_loads = True
+        self._mixer_t = self.mixer.T
         self.servo = ServoBank(**servo)
         self._t = 0.0
 
@@ -138,7 +139,7 @@ class FinServoActuator(Block):
         out = self.servo.advance(t - self._t)
         self._t = t
         cmd = axis_command(self, inputs["command"], self._n)
-        self.servo.set_command(cmd @ self.mixer.T)
+        self.servo.set_command(cmd @ self._mixer_t)
         delta = np.zeros((self._n, self.n_fins))
         delta[:, self.panels] = out
         truth = inputs.get("truth")

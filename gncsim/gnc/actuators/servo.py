@@ -133,6 +133,15 @@ class ServoBank:
     def advance(self, h: float) -> np.ndarray:
         """Integrate every servo over ``h`` seconds with the held command; returns the output shaft angle."""
         h = float(h)
+        if h > 0.0 and self.order == 1 and self.output.shape[1] < 8:    # the common case: two compiled calls
+            decay = np.exp(_first_order_begin(h, self.output, self.saturated, self.effort, self.saturation_time,
+                                              self.command, self.position, self._rate, self._tau, self._kind))
+            position, rate, output = np.empty(self.position.shape), np.empty(self.rate.shape), np.empty(self.output.shape)
+            _first_order_end(h, self.command, self.position, self._rate, self._tau, self._lim, self._kind, decay,
+                             position, rate, self.output, output, 0.5 * self.backlash, self.backlash > 0.0,
+                             self.peak_deflection, self.peak_rate)
+            self.position, self.rate, self.output = position, rate, output
+            return output
         if h > 0.0:
             if self.output.shape[1] < 8:
                 _account(h, self.output, self.saturated, self.effort, self.saturation_time)
@@ -288,6 +297,21 @@ def _first_order(h, command, position, rate_limit, tau, lim, kind, decay, new_po
                     r = (c - x) / t
             new_position[i, j] = _clip(x, -limit, limit)
             new_rate[i, j] = r
+
+
+@njit(cache=True)
+def _first_order_begin(h, output, saturated, effort, saturation_time, command, position, rate_limit, tau, kind):
+    """The interval's effort and saturation time, then the first-order decay exponents (numpy takes their exp)."""
+    _account(h, output, saturated, effort, saturation_time)
+    return _first_order_exponent(h, command, position, rate_limit, tau, kind)
+
+
+@njit(cache=True)
+def _first_order_end(h, command, position, rate_limit, tau, lim, kind, decay, new_position, new_rate, output,
+                     new_output, half_play, backlash, peak_deflection, peak_rate):
+    """The first-order step with its decays, then the output shaft and the peaks."""
+    _first_order(h, command, position, rate_limit, tau, lim, kind, decay, new_position, new_rate)
+    _shaft(new_position, new_rate, output, new_output, half_play, backlash, peak_deflection, peak_rate)
 
 
 @njit(cache=True)

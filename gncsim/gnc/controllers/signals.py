@@ -19,6 +19,7 @@ q_IB, ω_B, m):
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 from numba import njit
@@ -35,8 +36,8 @@ RATE_OF = {"roll_angle": "roll_rate", "pitch_angle": "pitch_rate", "yaw_angle": 
 SIGNAL_INDEX = {name: j for j, name in enumerate(SIGNALS)}
 
 
-class Signals(dict):
-    """The signals of one sample by name, ``{name: (N,)}``, with the table they are columns of.
+class Signals(Mapping):
+    """The signals of one sample by name, ``{name: (N,)}``: read-only columns of the table they come from.
 
     Attributes
     ----------
@@ -45,8 +46,16 @@ class Signals(dict):
     """
 
     def __init__(self, table: np.ndarray):
-        super().__init__((name, table[:, j]) for j, name in enumerate(SIGNALS))
         self.table = table
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.table[:, SIGNAL_INDEX[name]]
+
+    def __iter__(self):
+        return iter(SIGNALS)
+
+    def __len__(self) -> int:
+        return len(SIGNALS)
 
 
 def signal_table(signals, n: int) -> np.ndarray:

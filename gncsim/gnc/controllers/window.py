@@ -67,6 +67,7 @@ class ActivationWindow:
         self.opened = np.zeros(n, dtype=bool)
         self.closed = np.zeros(n, dtype=bool)
         self._past_rail = np.zeros(n, dtype=bool)
+        self._unused = np.zeros(n)          # the vertical velocity or the height when no event needs it
 
     def update(self, t: float, truth, state: np.ndarray, vertical_velocity: np.ndarray | None = None) -> np.ndarray:
         """Latch the events at ``t``; whether each flight's controller acts now, ``(N,)`` bool.
@@ -77,13 +78,13 @@ class ActivationWindow:
         state = np.asarray(state, dtype=float)
         n = state.shape[0]
         if not self._uses_apogee:
-            vertical_velocity = np.zeros(n)
+            vertical_velocity = self._unused
         elif vertical_velocity is None:
             vertical_velocity = _vertical_velocity(state)
         if self._uses_altitude:
             height = state[:, 2] - (truth.position_enu[:, 2] - truth.altitude_agl)
         else:
-            height = np.zeros(n)
+            height = self._unused
         enable, enable_value, disable, disable_value = self._codes
         active = np.empty(n, dtype=np.bool_)
         _latch(float(t), np.asarray(truth.phase), np.asarray(vertical_velocity, dtype=float),
