@@ -136,7 +136,7 @@ class ServoBank:
         if h > 0.0 and self.order == 1 and self.output.shape[1] < 8:    # the common case: two compiled calls
             decay = np.exp(_first_order_begin(h, self.output, self.saturated, self.effort, self.saturation_time,
                                               self.command, self.position, self._rate, self._tau, self._kind))
-            position, rate, output = np.empty(self.position.shape), np.empty(self.rate.shape), np.empty(self.output.shape)
+            position, rate, output = (np.empty(self.position.shape) for _ in range(3))
             _first_order_end(h, self.command, self.position, self._rate, self._tau, self._lim, self._kind, decay,
                              position, rate, self.output, output, 0.5 * self.backlash, self.backlash > 0.0,
                              self.peak_deflection, self.peak_rate)

@@ -123,9 +123,9 @@ class PIDController(ControllerBlock):
     def law(self, t, signals, active):
         """One PID sample per loop, vectorised over the flights (one compiled pass)."""
         out = np.zeros((active.shape[0], 3))
-        _pid(signal_table(signals, active.shape[0]), np.ascontiguousarray(active), self.dt, self._gains, self._signal, self._rate_signal,
-             self._column, self._setpoint, self._limit, self._tf, self.integral, self.rate_f, self.prev,
-             self.saturated, out)
+        _pid(signal_table(signals, active.shape[0]), np.ascontiguousarray(active), self.dt, self._gains, self._signal,
+             self._rate_signal, self._column, self._setpoint, self._limit, self._tf, self.integral, self.rate_f,
+             self.prev, self.saturated, out)
         return out
 
 

@@ -74,15 +74,14 @@ class GainSchedule:
         x_ref = np.empty((f.shape[0],) + self.x_ref.shape[1:])
         u_ref = np.empty((f.shape[0],) + self.u_ref.shape[1:])
         gain = np.empty((f.shape[0],) + self.K.shape[1:])
-        _interpolate(f, np.ascontiguousarray(self.fractions, dtype=float), np.ascontiguousarray(self.x_ref, dtype=float),
-                     np.ascontiguousarray(self.u_ref, dtype=float), np.ascontiguousarray(self.K, dtype=float),
-                     x_ref, u_ref, gain)
+        arrays = (np.ascontiguousarray(a, dtype=float) for a in (self.fractions, self.x_ref, self.u_ref, self.K))
+        _interpolate(f, *arrays, x_ref, u_ref, gain)
         return x_ref, u_ref, gain
 
 
 @njit(cache=True)
 def _interpolate(f, fractions, x_ref, u_ref, gain, out_x, out_u, out_gain):
-    """:meth:`GainSchedule.at` in one pass: (1 − w) a[lo] + w a[hi] of every array, w as in :meth:`~GainSchedule.weights`."""
+    """:meth:`GainSchedule.at` in one pass: (1 − w) a[lo] + w a[hi] of every array, w as in `weights`."""
     size = fractions.shape[0]
     for i in range(f.shape[0]):
         fi = f[i]

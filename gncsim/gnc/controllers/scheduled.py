@@ -60,7 +60,7 @@ class AccumulatedVelocity:
 
 @njit(cache=True)
 def _accumulate(t, specific_force, flying, value, last_t, last_f, new_value, new_last_t, new_last_f):
-    """One trapezoid of ‖f_B‖ per flying flight since its last sample (the first sample after lift-off adds none)."""
+    """One trapezoid of ‖f_B‖ per flying flight since its last sample (none at the first sample after lift-off)."""
     for i in range(value.shape[0]):
         f0, f1, f2 = specific_force[i, 0], specific_force[i, 1], specific_force[i, 2]
         s = math.sqrt(f0 * f0 + f1 * f1 + f2 * f2)

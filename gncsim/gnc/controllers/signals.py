@@ -24,7 +24,7 @@ from collections.abc import Mapping
 import numpy as np
 from numba import njit
 
-__all__ = ["SIGNALS", "RATE_OF", "dcm_bi_batch", "measure", "SignalMeter", "Signals", "signal_table"]
+__all__ = ["SIGNALS", "RATE_OF", "SIGNAL_INDEX", "dcm_bi_batch", "measure", "SignalMeter", "Signals", "signal_table"]
 
 #: Signal names a controller can read.
 SIGNALS = ("roll_rate", "pitch_rate", "yaw_rate", "roll_angle", "pitch_angle", "yaw_angle")
