@@ -25,6 +25,8 @@ EVENTS = ("liftoff", "rail_exit", "burnout", "apogee")
 
 # Event codes of the compiled latch: the named events in order, then time and altitude.
 _TIME, _ALTITUDE = len(EVENTS), len(EVENTS) + 1
+# The phases the latch compares with, passed to it (numba's cache of this file does not follow layout.py).
+_PHASES = (L.RAIL, L.POWERED, L.COAST, L.DESCENT, L.FAILED)
 
 
 def _check(event, what: str):
@@ -89,7 +91,7 @@ class ActivationWindow:
         active = np.empty(n, dtype=np.bool_)
         _latch(float(t), np.asarray(truth.phase), np.asarray(vertical_velocity, dtype=float),
                np.asarray(height, dtype=float), enable, enable_value, disable, disable_value,
-               self._past_rail, self.opened, self.closed, active)
+               self._past_rail, self.opened, self.closed, active, _PHASES)
         return active
 
 
@@ -102,15 +104,16 @@ def _code(event) -> tuple[int, float]:
 
 
 @njit(cache=True)
-def _event_happened(code, value, t, phase, vertical, height, past_rail):
+def _event_happened(code, value, t, phase, vertical, height, past_rail, phases):
+    rail, powered, coast, descent, failed = phases
     if code == 0:                                     # liftoff
-        return phase >= L.RAIL and phase != L.FAILED
+        return phase >= rail and phase != failed
     if code == 1:                                     # rail_exit
-        return phase >= L.POWERED and phase != L.FAILED
+        return phase >= powered and phase != failed
     if code == 2:                                     # burnout
-        return phase >= L.COAST and phase != L.FAILED
+        return phase >= coast and phase != failed
     if code == 3:                                     # apogee
-        return (past_rail and vertical <= 0.0) or phase >= L.DESCENT
+        return (past_rail and vertical <= 0.0) or phase >= descent
     if code == _TIME:
         return t >= value - 1e-12
     return past_rail and height >= value             # altitude above the site
@@ -118,15 +121,17 @@ def _event_happened(code, value, t, phase, vertical, height, past_rail):
 
 @njit(cache=True)
 def _latch(t, phase, vertical, height, enable, enable_value, disable, disable_value, past_rail, opened, closed,
-           active):
+           active, phases):
     """The window of every flight at ``t`` (in place: past rail, opened, closed; ``active`` out)."""
+    powered, descent, failed = phases[1], phases[3], phases[4]
     for i in range(phase.shape[0]):
         p = phase[i]
-        past_rail[i] = past_rail[i] or (p >= L.POWERED and p != L.FAILED)
-        opened[i] = opened[i] or _event_happened(enable, enable_value, t, p, vertical[i], height[i], past_rail[i])
+        past_rail[i] = past_rail[i] or (p >= powered and p != failed)
+        opened[i] = opened[i] or _event_happened(enable, enable_value, t, p, vertical[i], height[i], past_rail[i],
+                                                 phases)
         closed[i] = closed[i] or (opened[i] and _event_happened(disable, disable_value, t, p, vertical[i],
-                                                                height[i], past_rail[i]))
-        active[i] = opened[i] and not closed[i] and p < L.DESCENT
+                                                                height[i], past_rail[i], phases))
+        active[i] = opened[i] and not closed[i] and p < descent
 
 
 def _vertical_velocity(state: np.ndarray) -> np.ndarray:
