@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["propagate", "update", "gps_update", "baro_update", "enter_descent", "write_estimate" "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
+__all__ = ["propagate", "update", "gps_update", "baro_update", "enter_descent", "write_estimate", "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
 
 X_P, X_V, X_Q, X_BG, X_BA = 0, 3, 6, 10, 13
 N_NOMINAL = 16
@@ -53,6 +53,21 @@ def _rotate_quat(x, i0, rx, ry, rz):
     n3 = q0 * d3 + q1 * d2 - q2 * d1 + q3 * d0
     norm = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)
     x[i0], x[i0 + 1], x[i0 + 2], x[i0 + 3] = n0 / norm, n1 / norm, n2 / norm, n3 / norm
+
+
+@njit(cache=True, inline="always")
+def _nonzero_rows(a, count, col):
+    """The columns of the non-zero entries of every row of ``a`` (m, n), in order: ``col[r, :count[r]]``.
+
+    A product over them adds the same terms in the same order as the dense product that skips zeros.
+    """
+    for r in range(a.shape[0]):
+        c = 0
+        for k in range(a.shape[1]):
+            if a[r, k] != 0.0:
+                col[r, c] = k
+                c += 1
+        count[r] = c
 
 
 @njit(cache=True)
@@ -113,6 +128,8 @@ def propagate(x, p, mode, gyro_start, gyro_end, accel_start, accel, dt, lever, g
     qm = np.empty(4)
     f_mat = np.empty((15, 15))
     fp = np.empty((15, 15))
+    nz_count = np.empty(15, dtype=np.int64)
+    nz_col = np.empty((15, 15), dtype=np.int64)
     for i in range(n):
         xi = x[i]
         pi = p[i]
@@ -196,22 +213,21 @@ def propagate(x, p, mode, gyro_start, gyro_end, accel_start, accel, dt, lever, g
             f_mat[6, 7], f_mat[6, 8] = wz * dt, -wy * dt
             f_mat[7, 6], f_mat[7, 8] = -wz * dt, wx * dt
             f_mat[8, 6], f_mat[8, 7] = wy * dt, -wx * dt
-            # P ← F P Fᵀ
+            # P ← F P Fᵀ, over the non-zero entries of F only (in column order: the same sums)
+            _nonzero_rows(f_mat, nz_count, nz_col)
             for a in range(15):
                 for b in range(15):
                     acc = 0.0
-                    for k in range(15):
-                        fk = f_mat[a, k]
-                        if fk != 0.0:
-                            acc += fk * pi[k, b]
+                    for j in range(nz_count[a]):
+                        k = nz_col[a, j]
+                        acc += f_mat[a, k] * pi[k, b]
                     fp[a, b] = acc
             for a in range(15):
                 for b in range(a, 15):
                     acc = 0.0
-                    for k in range(15):
-                        fk = f_mat[b, k]
-                        if fk != 0.0:
-                            acc += fp[a, k] * fk
+                    for j in range(nz_count[b]):
+                        k = nz_col[b, j]
+                        acc += fp[a, k] * f_mat[b, k]
                     pi[a, b] = acc
                     pi[b, a] = acc
             # Q: velocity noise C diag(VRW² dt + (Δf Δt)²/12) Cᵀ, attitude ARW² dt + (Δω Δt)²/12, bias walks; the
@@ -274,9 +290,10 @@ def update(x, p, residual, h, r, use):
     """
     n = residual.shape[0]
     nis = np.full(n, np.nan)
+    ws = _workspace(residual.shape[1])
     for i in range(n):
         if use[i]:
-            nis[i] = _update_one(x[i], p[i], residual[i], h[i], r[i])
+            nis[i] = _update_ws(x[i], p[i], residual[i], h[i], r[i], ws)
     return nis
 
 
@@ -296,32 +313,56 @@ def write_estimate(x, gyro, out):
 
 
 @njit(cache=True)
+def _workspace(m):
+    """Scratch arrays of :func:`_update_ws` for a measurement of size ``m`` (allocated once per batch call)."""
+    return (np.empty((15, m)), np.empty((m, 2 * m)), np.empty((15, m)), np.empty(15), np.empty((15, 15)),
+            np.empty((15, 15)), np.empty((15, m)), np.empty((15, 15)), np.empty(15, dtype=np.int64),
+            np.empty((15, 15), dtype=np.int64), np.empty(m, dtype=np.int64), np.empty((m, 15), dtype=np.int64),
+            np.empty(15, dtype=np.bool_))
+
+
+@njit(cache=True)
 def _update_one(xi, pi, nu, hi, ri):
     """The Joseph-form update of one filter (``xi`` (16,), ``pi`` (15, 15) in place); returns its NIS.
 
     K = P Hᵀ S⁻¹ with S = H P Hᵀ + R; P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ, symmetrised; the error state K ν is
     injected into the nominal state (the attitude as a rotation of the body frame).
     """
+    return _update_ws(xi, pi, nu, hi, ri, _workspace(nu.shape[0]))
+
+
+@njit(cache=True)
+def _update_ws(xi, pi, nu, hi, ri, ws):
+    """:func:`_update_one` with its scratch arrays ``ws`` (:func:`_workspace`).
+
+    The products skip the zero entries of H and of I − K H (they add nothing); they add the other terms in
+    the order of the dense products.
+    """
+    ph, aug, k, dx, ikh, ap, kr, pn, nz_count, nz_col, h_count, h_col, h_used = ws
     m = nu.shape[0]
-    ph = np.zeros((15, m))
+    _nonzero_rows(hi, h_count, h_col)
+    for b in range(15):
+        h_used[b] = False
+    for j in range(m):
+        for q in range(h_count[j]):
+            h_used[h_col[j, q]] = True
     for a in range(15):
         for j in range(m):
             acc = 0.0
-            for b in range(15):
-                hb = hi[j, b]
-                if hb != 0.0:
-                    acc += pi[a, b] * hb
+            for q in range(h_count[j]):
+                b = h_col[j, q]
+                acc += pi[a, b] * hi[j, b]
             ph[a, j] = acc
     # S and its inverse (Gauss-Jordan with partial pivoting; m ≤ 6)
-    aug = np.zeros((m, 2 * m))
     for j in range(m):
         for l in range(m):
             acc = ri[j, l]
-            for b in range(15):
-                hb = hi[j, b]
-                if hb != 0.0:
-                    acc += hb * ph[b, l]
+            for q in range(h_count[j]):
+                b = h_col[j, q]
+                acc += hi[j, b] * ph[b, l]
             aug[j, l] = acc
+        for l in range(m):
+            aug[j, m + l] = 0.0
         aug[j, m + j] = 1.0
     for col in range(m):
         piv = col
@@ -341,7 +382,6 @@ def _update_one(xi, pi, nu, hi, ri):
                     for c in range(2 * m):
                         aug[r, c] -= f * aug[col, c]
     s_inv = aug[:, m:]
-    k = np.zeros((15, m))
     for a in range(15):
         for j in range(m):
             acc = 0.0
@@ -352,45 +392,42 @@ def _update_one(xi, pi, nu, hi, ri):
     for j in range(m):
         for l in range(m):
             nis += nu[j] * s_inv[j, l] * nu[l]
-    dx = np.zeros(15)
     for a in range(15):
         acc = 0.0
         for j in range(m):
             acc += k[a, j] * nu[j]
         dx[a] = acc
-    # Joseph form
-    ikh = np.zeros((15, 15))
+    # Joseph form; I − K H is the identity in the columns H does not touch
     for a in range(15):
         for b in range(15):
-            acc = 0.0
-            for j in range(m):
-                acc += k[a, j] * hi[j, b]
-            ikh[a, b] = -acc
+            if h_used[b]:
+                acc = 0.0
+                for j in range(m):
+                    acc += k[a, j] * hi[j, b]
+                ikh[a, b] = -acc
+            else:
+                ikh[a, b] = 0.0
         ikh[a, a] += 1.0
-    ap = np.zeros((15, 15))
+    _nonzero_rows(ikh, nz_count, nz_col)
     for a in range(15):
         for b in range(15):
             acc = 0.0
-            for c in range(15):
-                f = ikh[a, c]
-                if f != 0.0:
-                    acc += f * pi[c, b]
+            for q in range(nz_count[a]):
+                c = nz_col[a, q]
+                acc += ikh[a, c] * pi[c, b]
             ap[a, b] = acc
-    kr = np.zeros((15, m))
     for a in range(15):
         for j in range(m):
             acc = 0.0
             for l in range(m):
                 acc += k[a, l] * ri[l, j]
             kr[a, j] = acc
-    pn = np.zeros((15, 15))
     for a in range(15):
         for b in range(15):
             acc = 0.0
-            for c in range(15):
-                f = ikh[b, c]
-                if f != 0.0:
-                    acc += ap[a, c] * f
+            for q in range(nz_count[b]):
+                c = nz_col[b, q]
+                acc += ap[a, c] * ikh[b, c]
             for j in range(m):
                 acc += kr[a, j] * k[b, j]
             pn[a, b] = acc
@@ -436,6 +473,7 @@ def gps_update(x, p, mode, position, velocity, valid, gyro, antenna, has_antenna
     h = np.zeros((6, 15))
     nu = np.empty(6)
     c = np.empty((3, 3))
+    ws = _workspace(6)
     r0, r1, r2 = antenna[0], antenna[1], antenna[2]
     for i in range(n):
         xi = x[i]
@@ -481,7 +519,7 @@ def gps_update(x, p, mode, position, velocity, valid, gyro, antenna, has_antenna
         if not ok:
             nis[i] = np.nan
             continue
-        nis[i] = _update_one(xi, p[i], nu, h, r[i])
+        nis[i] = _update_ws(xi, p[i], nu, h, r[i], ws)
 
 
 @njit(cache=True)
@@ -496,6 +534,7 @@ def baro_update(x, p, lagged, first, beta, lag, earth_radius, pad_altitude, geo_
     h = np.zeros((1, 15))
     nu = np.empty(1)
     r = np.empty((1, 1))
+    ws = _workspace(1)
     for i in range(x.shape[0]):
         xi = x[i]
         z = xi[2]
@@ -511,7 +550,7 @@ def baro_update(x, p, lagged, first, beta, lag, earth_radius, pad_altitude, geo_
             continue
         dh = -t0_over_lapse * exponent * (pressure[i] / p0) ** (exponent - 1.0) / p0
         r[0, 0] = dh * dh * variance_pa[i]
-        nis[i] = _update_one(xi, p[i], nu, h, r)
+        nis[i] = _update_ws(xi, p[i], nu, h, r, ws)
 
 
 @njit(cache=True)
