@@ -32,7 +32,7 @@ from ..dynamics.motion import D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_THRUST, N
 from ..dynamics.tables import flight_tables
 
 __all__ = ["PlantTruth", "truth_sample", "specific_force_body", "advance_and_sample", "truth_from_block", "N_TRUTH",
-           "entry_point"]
+           "entry_point", "truth_block", "TRUTH_COLUMNS"]
 
 # columns of the compiled output
 _POS, _VEL_I, _VEL_B, _QUAT, _OMEGA, _OMEGA_DOT, _ACC_I, _SF_B = 0, 3, 6, 9, 13, 16, 19, 22
@@ -256,6 +256,14 @@ def entry_point(dispatcher, *args):
         return dispatcher
 
 
+#: Field of :class:`PlantTruth` → its first column in the truth block (vectors take the next ones).
+TRUTH_COLUMNS = {"position_enu": _POS, "velocity_enu": _VEL_I, "velocity_body": _VEL_B, "quaternion": _QUAT,
+                 "omega_body": _OMEGA, "omega_dot_body": _OMEGA_DOT, "accel_inertial": _ACC_I,
+                 "specific_force_body": _SF_B, "mass": _MASS, "xcg": _XCG, "xcg_rate": _XCG_RATE,
+                 "altitude_agl": _AGL, "pressure": _P, "temperature": _T, "density": _RHO, "speed_of_sound": _A,
+                 "wind_enu": _WIND, "airspeed": _AIRSPEED, "mach": _MACH, "dynamic_pressure": _QBAR,
+                 "alpha": _ALPHA, "thrust": _THRUST}
+
 #: Field of :class:`PlantTruth` → its columns in the truth block.
 _FIELD_COLUMNS = {
     "position_enu": slice(_POS, _POS + 3), "velocity_enu": slice(_VEL_I, _VEL_I + 3),
@@ -268,6 +276,11 @@ _FIELD_COLUMNS = {
 }
 
 
+#: Columns of the truth block holding the state (p_I, v_B, q_IB, ω_B, m), in the order of ``PlantTruth.state``.
+_STATE_COLUMNS = np.array([_POS, _POS + 1, _POS + 2, _VEL_B, _VEL_B + 1, _VEL_B + 2, _QUAT, _QUAT + 1, _QUAT + 2,
+                           _QUAT + 3, _OMEGA, _OMEGA + 1, _OMEGA + 2, _MASS])
+
+
 class _SampledTruth(PlantTruth):
     """A :class:`PlantTruth` whose fields are views of one truth block, each made when it is first read.
 
@@ -278,20 +291,33 @@ class _SampledTruth(PlantTruth):
     def __getattr__(self, name):
         col = _FIELD_COLUMNS.get(name)
         block = self.__dict__.get("_block")
-        if col is None or block is None:
+        if block is None or (col is None and name != "state"):
             raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-        value = block[:, col]
+        # the state is a copy (as the plant's state array at t, which the block was filled from); the rest views
+        value = block[:, _STATE_COLUMNS] if col is None else block[:, col]
         self.__dict__[name] = value
         return value
 
 
+def truth_block(truth) -> np.ndarray | None:
+    """The truth block (N, N_TRUTH) a :class:`PlantTruth` of the flight loop reads its fields from, or None.
+
+    Built-in sensors read it in one compiled call (columns :data:`TRUTH_COLUMNS`) instead of field by field;
+    a PlantTruth made otherwise (a test's, a user's) has none, and they read its fields.
+    """
+    return truth.__dict__.get("_block") if type(truth) is _SampledTruth else None
+
+
 def truth_from_block(t: float, states: np.ndarray, phases: np.ndarray, out: np.ndarray) -> PlantTruth:
-    """The :class:`PlantTruth` of a truth block ``out`` (N, N_TRUTH) at ``t``: its fields are read-only views of it."""
+    """The :class:`PlantTruth` of a truth block ``out`` (N, N_TRUTH) at ``t``: its fields are read-only views of it.
+
+    ``states`` must be the plant's state at ``t``, the one ``out`` was filled from (``state`` is taken from
+    ``out`` when it is first read).
+    """
     out.flags.writeable = False  # the fields are views of one block: no block may edit what the others read
     truth = object.__new__(_SampledTruth)
     d = truth.__dict__
     d["t"] = float(t)
-    d["state"] = states.copy()
     d["phase"] = phases.copy()
     d["thrust"] = out[:, _THRUST]  # (a field with a default: the class attribute would hide the view)
     d["_block"] = out

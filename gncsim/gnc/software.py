@@ -215,7 +215,7 @@ class FlightSoftware:
         plan = []
         for b in self.order:
             wires = tuple((c.input, (c.producer, c.output)) for c in self.connections if c.consumer == b.name)
-            plan.append((b, schedules[b.name], wires, dict(b.outputs)))
+            plan.append(_Planned(b, schedules[b.name], wires))
         return _LoopState(schedules, {}, plan, list(schedules.values()))
 
     def next_time(self, state: "_LoopState") -> float:
@@ -260,8 +260,8 @@ class FlightSoftware:
 
     def enter_descent(self, state: "_LoopState") -> None:
         """Every flight of the batch is under its parachute: every block runs at its descent rate from now on."""
-        for b, schedule, _, _ in state.plan:
-            schedule.thin(descent_rate(b))
+        for item in state.plan:
+            item.schedule.thin(descent_rate(item.block))
 
     def step(self, state: "_LoopState", t: float, truth) -> bool:
         """Run every block due at ``t`` in order; returns whether any block ran.
@@ -273,8 +273,10 @@ class FlightSoftware:
         """
         due_before = t + 1e-9
         latest = state.latest
+        record = self.record
         ran = False
-        for b, schedule, wires, declared in state.plan:
+        for item in state.plan:
+            schedule = item.schedule
             if schedule.next_time > due_before:
                 continue
             if not ran:
@@ -282,22 +284,17 @@ class FlightSoftware:
                 if callable(truth):
                     truth = truth()
                 latest[_TRUTH] = truth
-                if self.record:
+                if record:
                     self.records.setdefault(PLANT, []).append((t, {"truth": truth}))
-            out = b.step(t, {port: latest[key] for port, key in wires})
-            if out.keys() != declared.keys():
-                missing = set(declared) - set(out)
-                if missing:
-                    raise RuntimeError(f"{_kind(b)} {b.name!r} did not produce its output(s) {sorted(missing)}")
+            out = item.step(t, {port: latest[key] for port, key in item.wires})
+            if item.check:
+                item.validate(out)
+            keys = item.keys
             for port, msg in out.items():
-                want = declared.get(port)
-                if want is None or not isinstance(msg, want):
-                    raise RuntimeError(f"{_kind(b)} {b.name!r} returned {type(msg).__name__} on {port!r}; "
-                                       f"it declares {getattr(want, '__name__', 'no such port')}")
-                latest[(b.name, port)] = msg
+                latest[keys[port]] = msg
             schedule.advance(t)
-            if self.record:
-                self.records.setdefault(b.name, []).append((t, dict(out)))
+            if record:
+                self.records.setdefault(item.name, []).append((t, dict(out)))
         return ran
 
     def plant_inputs(self, state: "_LoopState", n: int, n_fins: int) -> tuple[np.ndarray, np.ndarray]:
@@ -330,11 +327,53 @@ class FlightSoftware:
         return total
 
 
+def _built_in(block) -> bool:
+    """Whether ``block`` and its ``step`` are gncsim's own (a team's block, or a wrapped step, is not)."""
+    step_module = getattr(block.step, "__module__", None) or ""
+    return type(block).__module__.startswith("gncsim.") and step_module.startswith("gncsim.")
+
+
+class _Planned:
+    """One block of the loop's plan: its schedule, its input wires and how its outputs are checked and stored.
+
+    A block's outputs are checked against what it declares (every port, each of its message type) at every
+    call for a block from outside gncsim, and at its first call for gncsim's own blocks (they return the same
+    ports and types at every call).
+    """
+
+    __slots__ = ("block", "name", "schedule", "wires", "declared", "keys", "step", "check", "_always")
+
+    def __init__(self, block, schedule: Schedule, wires: tuple):
+        self.block, self.name, self.schedule, self.wires = block, block.name, schedule, wires
+        self.declared = dict(block.outputs)
+        self.keys = {port: (block.name, port) for port in self.declared}
+        self.step = block.step
+        self._always = not _built_in(block)
+        self.check = True
+
+    def validate(self, out) -> None:
+        """Raise RuntimeError, naming the block, if ``out`` misses a declared port or holds a wrong message."""
+        b, declared = self.block, self.declared
+        if not isinstance(out, dict):
+            raise RuntimeError(f"{_kind(b)} {b.name!r} returned {type(out).__name__}, not a dict of its outputs "
+                               f"{sorted(declared)}")
+        if out.keys() != declared.keys():
+            missing = set(declared) - set(out)
+            if missing:
+                raise RuntimeError(f"{_kind(b)} {b.name!r} did not produce its output(s) {sorted(missing)}")
+        for port, msg in out.items():
+            want = declared.get(port)
+            if want is None or not isinstance(msg, want):
+                raise RuntimeError(f"{_kind(b)} {b.name!r} returned {type(msg).__name__} on {port!r}; "
+                                   f"it declares {getattr(want, '__name__', 'no such port')}")
+        self.check = self._always
+
+
 @dataclass
 class _LoopState:
     schedules: dict[str, Schedule]
     latest: dict[tuple[str, str], Message]
-    plan: list = field(default_factory=list)  # (block, schedule, ((port, source key), ...), outputs) in order
+    plan: list = field(default_factory=list)  # _Planned, in execution order
     timeline: list = field(default_factory=list)  # the schedules, for the next instant
 
 

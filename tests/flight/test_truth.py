@@ -232,3 +232,31 @@ def test_the_panels_deflection_loads_are_what_the_deflections_change_in_the_dyna
     df = (deflected.specific_force_body[0] - undeflected.specific_force_body[0]) * deflected.mass[0]
     np.testing.assert_allclose(df, total[:3], rtol=1e-9, atol=1e-9 * np.abs(total[:3]).max())
     assert total[3] > 0.0                                   # Σ δ > 0: a positive roll moment
+
+
+def test_the_sampled_state_is_the_plants_state_at_the_instant_and_then_its_own(calisto_model):
+    """``state`` is taken from the truth block when first read: the plant's state at t, bit for bit, and a copy."""
+    from gncsim.flight.truth import TRUTH_COLUMNS, truth_block
+
+    run = Run(build_plant(calisto_model, 2)).to(1.3)  # powered flight: every state element moves
+    tr = run.truth(1.3)
+    expected = run.states.copy()
+    run.to(1.5)  # the plant moves on; the truth of 1.3 s does not
+    np.testing.assert_array_equal(tr.state, expected)
+    assert tr.state.flags.writeable and not np.shares_memory(tr.state, run.states)
+    block = truth_block(tr)
+    assert block is not None and not block.flags.writeable
+    for name, col in TRUTH_COLUMNS.items():
+        value = getattr(tr, name)
+        width = 1 if value.ndim == 1 else value.shape[1]
+        np.testing.assert_array_equal(value, block[:, col] if width == 1 else block[:, col:col + width], err_msg=name)
+
+
+def test_a_truth_made_from_its_fields_has_no_block():
+    from gncsim.flight.truth import truth_block
+
+    n = 2
+    fields = {name: np.zeros((n, 3)) for name in FIELDS_3} | {name: np.zeros(n) for name in FIELDS_1}
+    tr = PlantTruth(t=0.0, state=np.zeros((n, 14)), phase=np.zeros(n, dtype=np.int64), quaternion=np.zeros((n, 4)),
+                    **fields)
+    assert truth_block(tr) is None

@@ -203,3 +203,60 @@ def test_actuator_rejects_wrong_channel_count():
     act = IdealFinActuator(n_fins=4)
     with pytest.raises(ValueError, match="expects 4"):
         act.step(0.0, {"command": ControlCommand(0.0, np.zeros((1, 3)))})
+
+
+class _Flaky(Block):
+    """A team's block: right on its first calls, then wrong in the way ``how`` says."""
+
+    kind = "controller"
+    outputs = {"command": ControlCommand}
+
+    def __init__(self, name, rate_hz, how, good_calls=3):
+        super().__init__(name, rate_hz)
+        self.how, self.good_calls, self.calls = how, good_calls, 0
+
+    def step(self, t, inputs):
+        self.calls += 1
+        good = {"command": ControlCommand(t, np.zeros((1, 4)))}
+        if self.calls <= self.good_calls:
+            return good
+        return {"type": {"command": FinDeflections(t, np.zeros((1, 4)))}, "missing": {},
+                "extra": {**good, "spare": ControlCommand(t, np.zeros((1, 4)))}, "not a dict": [good]}[self.how]
+
+
+@pytest.mark.parametrize("how, message", [
+    ("type", "controller 'flaky' returned FinDeflections on 'command'; it declares ControlCommand"),
+    ("missing", r"controller 'flaky' did not produce its output\(s\) \['command'\]"),
+    ("extra", "controller 'flaky' returned ControlCommand on 'spare'; it declares no such port"),
+    ("not a dict", r"controller 'flaky' returned list, not a dict of its outputs \['command'\]"),
+])
+def test_a_teams_block_is_checked_at_every_call_not_only_the_first(how, message):
+    sw = FlightSoftware([_Flaky("flaky", 10.0, how)])
+    state = sw.start(1)
+    for k in range(3):
+        assert sw.step(state, k / 10.0, truth=None)
+    with pytest.raises(RuntimeError, match=message):
+        sw.step(state, 0.3, truth=None)
+
+
+def test_gncsim_blocks_are_checked_at_their_first_call_and_a_wrapped_step_at_every_call():
+    from gncsim.gnc.software import _built_in
+
+    nav = TruthNavigation()
+    assert _built_in(nav) and _built_in(FixedDeflection(deflections=[0.0] * 4))
+    assert not _built_in(_Flaky("flaky", 10.0, "type"))
+
+    class Subclass(TruthNavigation):  # a team's subclass of a gncsim block, its step unchanged
+        pass
+
+    assert not _built_in(Subclass())
+    step = nav.step
+    nav.step = lambda t, inputs: step(t, inputs)  # a probe around a gncsim block's step
+    assert not _built_in(nav)
+    # a gncsim block that is wrong at its first call is named too
+    act = IdealFinActuator(n_fins=4)
+    act.outputs = {"deflections": ControlCommand}  # (a declaration its step does not keep)
+    act.step = IdealFinActuator.step.__get__(act)
+    sw = FlightSoftware([FixedDeflection(deflections=[0.0] * 4), act])
+    with pytest.raises(RuntimeError, match="actuator 'actuator' returned FinDeflections on 'deflections'"):
+        sw.step(sw.start(1), 0.0, truth=None)

@@ -55,8 +55,8 @@ from ..messages import BarometerSample, GpsFix, ImuSample, MagnetometerSample, M
 from ..sensors.barometer import _EXPONENT, _LAPSE, _P0, _T0, pressure_altitude
 from ..sensors.base import ERROR_STATE, N_ERROR_STATE, dcm_bi_batch
 from .alignment import AlignmentSolution
-from .kernels import (MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, baro_update, enter_descent, gps_update,
-                      propagate, update, write_estimate)
+from . import kernels as K
+from .kernels import MODE_DESCENT, MODE_INERTIAL, N_NOMINAL, X_BA, X_BG, X_Q, update
 
 __all__ = ["ErrorStateEkf", "EkfState", "MassProfile", "EARTH_RADIUS"]
 
@@ -246,11 +246,13 @@ class ErrorStateEkf(Block):
         self._nav = np.zeros((n, 14))
         self._accel = np.zeros((n, 3))
         self._t_last = None
-        self._imu_last = None
         self._all_launched = False
-        self._any_falling = False
+        self._any_falling = np.zeros(1, dtype=np.bool_)
         self._lever_buf = np.zeros((n, 3))
         self._lever_buf[:, 1], self._lever_buf[:, 2] = self.imu.offset
+        self._imu_buf = np.zeros((n, 12))  # calibrated IMU samples, the last and this one (kernels.I_GYRO_LAST, ...)
+        self._gain = np.ascontiguousarray(np.concatenate(np.broadcast_arrays(
+            np.broadcast_to(self.gyro_gain, (n, 3)), np.broadcast_to(self.accel_gain, (n, 3))), axis=1), dtype=float)
         self._gps_r = None
         self._last_fix_t = -math.inf
         self._last_baro_t = -math.inf
@@ -259,11 +261,20 @@ class ErrorStateEkf(Block):
         self._baro_lagged = None
         self.innovations: dict[str, list] = {"gps": [], "baro": [], "mag": []}
         # per axis (3,), or per flight and axis (N, 3) when the IMU's noise is dispersed (contract C3)
-        self._q = tuple(np.ascontiguousarray(np.broadcast_to(q, (n, 3)), dtype=float)
-                        for q in (self.q_gyro, self.q_accel, self.q_gyro_bias, self.q_accel_bias))
-        self._q_descent = np.full(n, self.q_descent)
-        self._propagation = (self.gravity, self.gravity_k1, self.gravity_k2, *self._q, self._q_descent, self.scale,
-                             self._nav, self._accel)
+        self._tuning = np.zeros((n, K.N_TUNING))
+        for col, q in ((K.T_Q_GYRO, self.q_gyro), (K.T_Q_ACCEL, self.q_accel), (K.T_Q_GYRO_BIAS, self.q_gyro_bias),
+                       (K.T_Q_ACCEL_BIAS, self.q_accel_bias)):
+            self._tuning[:, col:col + 3] = np.broadcast_to(q, (n, 3))
+        self._tuning[:, K.T_Q_DESCENT] = self.q_descent
+        self._tuning[:, K.T_SCALE] = self.scale
+        self._const = np.zeros(K.N_CONST)
+        self._const[[K.C_GRAVITY, K.C_GRAVITY_K1, K.C_GRAVITY_K2]] = self.gravity, self.gravity_k1, self.gravity_k2
+        self._const[K.C_LAUNCH_ACCEL], self._const[K.C_DESCENT_DELAY] = _LAUNCH_ACCEL, self.descent_delay_s
+        self._const[[K.C_EARTH_RADIUS, K.C_T0_OVER_LAPSE, K.C_P0, K.C_EXPONENT]] = EARTH_RADIUS, _T0 / _LAPSE, _P0, _EXPONENT
+        # stand-ins of a sensor that has no new sample (their types are those of a real one)
+        self._no_fix = (np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n, dtype=np.bool_), np.zeros(3), np.zeros((n, 6, 6)),
+                        np.zeros(n))
+        self._no_baro = (np.zeros(n), np.zeros((n, 3)), np.zeros(n), np.zeros(n))
         self._mode_out = self.mode.copy()  # the mode as the filter outputs it (a new array when it changes)
 
     def _start(self, al: AlignmentSolution) -> None:
@@ -288,96 +299,96 @@ class ErrorStateEkf(Block):
             self.pad_pressure = np.asarray(al.pressure, dtype=float).copy()
 
     def step(self, t, inputs):
-        """Propagate with the IMU sample, then the updates of the sensors that have a new sample."""
+        """Propagate with the IMU sample, then the updates of the sensors that have a new sample.
+
+        The calibration, the propagation, the descent-mode test and the GPS and barometer updates are one
+        compiled call (:func:`~.kernels.filter_step`), the outputs another (:func:`~.kernels.filter_output`); the
+        magnetometer's update (on the pad only) runs between them.
+        """
         raw: ImuSample = inputs["imu"]
-        gyro = raw.angular_rate * self.gyro_gain
-        accel = raw.specific_force * self.accel_gain
         mass, xcg = self.mass_profile.at(t)
-        if self._t_last is None:
+        first = self._t_last is None
+        if first:
             self._start(inputs["alignment"])
             dt = 0.0
-            gyro0, accel0 = gyro, accel
         else:
             dt = t - self._t_last
-            gyro0, accel0 = self._imu_last
         self._t_last = t
-        self._imu_last = (gyro, accel)
-        self._lever_buf[:, 0] = xcg - self.imu.station
-        # the samples at both ends of the step (trapezoidal rule)
-        self._all_launched = propagate(self.x, self.P, self.mode, gyro0, gyro, accel0, accel, float(dt),
-                                       self._lever_buf, *self._propagation, self.launched, _LAUNCH_ACCEL)
-        self._descent_mode(t)
-        updated = False
+        n = self.n
         gps = inputs.get("gps")
-        if gps is not None and gps.t > self._last_fix_t:
+        use_gps = gps is not None and gps.t > self._last_fix_t
+        if use_gps:
             self._last_fix_t = gps.t
-            self._gps_update(gps, gyro, xcg)
-            updated = True
+            fix = self._gps_inputs(gps, xcg)
+        else:
+            fix = self._no_fix
         baro = inputs.get("baro")
-        if baro is not None and baro.t > self._last_baro_t:
+        use_baro = baro is not None and baro.t > self._last_baro_t
+        baro_first = False
+        if use_baro:
             self._last_baro_t = baro.t
-            self._baro_update(baro)
-            updated = True
+            baro_first = self._baro_lagged is None
+            if baro_first:
+                self._baro_setup()
+            lagged, ref = self._baro_lagged, self._baro_ref
+            pressure, baro_nis = np.ascontiguousarray(baro.pressure, dtype=float), np.empty(n)
+        else:
+            lagged, ref, pressure, baro_nis = self._no_baro
+        flags = K.filter_step(self.x, self.P, self.mode, self.launched, self.falling_since, self._any_falling,
+                              float(t), float(dt), first, np.ascontiguousarray(raw.angular_rate, dtype=float),
+                              np.ascontiguousarray(raw.specific_force, dtype=float), self._gain, self._imu_buf,
+                              self._lever_buf, float(xcg - self.imu.station), self._tuning, self._const, self._nav,
+                              self._accel, use_gps, *fix[:3], fix[3], self.gps is not None and self.gps.station is not None,
+                              fix[4], fix[5], use_baro, baro_first, lagged, ref, pressure, baro_nis)
+        self._all_launched = bool(flags & K.STEP_ALL_LAUNCHED)
+        if flags & K.STEP_ENTERED_DESCENT:
+            self._mode_out = self.mode.copy()
+        if use_gps:
+            self.innovations["gps"].append((gps.t, fix[5]))
+        if use_baro:
+            self.innovations["baro"].append((baro.t, baro_nis))
+        updated = use_gps or use_baro
         mag = inputs.get("mag")
         if mag is not None and mag.t > self._last_mag_t and not self._all_launched:
             self._last_mag_t = mag.t
             self._mag_update(mag)
             updated = True
-        nav = self._nav
-        if updated:
-            write_estimate(self.x, gyro, nav)
-        nav = nav.copy()
-        nav[:, 13] = mass
-        return {"estimate": NavEstimate(t, nav, self.P.copy()),
-                "filter": EkfState(t, self.x[:, X_BG:X_BG + 3].copy(), self.x[:, X_BA:X_BA + 3].copy(), self._mode_out)}
+        nav, p = np.empty((n, 14)), np.empty((n, N_ERROR_STATE, N_ERROR_STATE))
+        gyro_bias, accel_bias = np.empty((n, 3)), np.empty((n, 3))
+        K.filter_output(self.x, self.P, self._imu_buf, self._nav, updated, float(mass), nav, p, gyro_bias, accel_bias)
+        return {"estimate": NavEstimate(t, nav, p), "filter": EkfState(t, gyro_bias, accel_bias, self._mode_out)}
 
-    def _descent_mode(self, t: float) -> None:
-        if not self._any_falling:
-            if not (self._all_launched and (self.x[:, 5] < 0.0).any()):
-                return
-            self._any_falling = True
-        if enter_descent(self.x, self.P, self.mode, self.launched, self.falling_since, float(t), self.descent_delay_s):
-            self._mode_out = self.mode.copy()
-
-    def _gps_update(self, fix: GpsFix, gyro: np.ndarray, xcg: float) -> None:
+    def _gps_inputs(self, fix: GpsFix, xcg: float) -> tuple:
+        """The arguments of the GPS update: the fix, the antenna's lever arm, R and the NIS array to fill."""
         gps = self.gps
         if self._gps_r is None:
             self._gps_r = np.ascontiguousarray(np.broadcast_to(gps.measurement_covariance(), (self.n, 6, 6)), dtype=float)
             self._gps_antenna = np.zeros(3)
             if gps.station is not None:
                 self._gps_antenna[1:] = gps.offset[0], gps.offset[1]
+            self._const[K.C_GPS_LATENCY] = float(gps.latency_s)
         if gps.station is not None:
             self._gps_antenna[0] = xcg - gps.station
-        nis = np.empty(self.n)
-        gps_update(self.x, self.P, self.mode, np.ascontiguousarray(fix.position_enu, dtype=float),
-                   np.ascontiguousarray(fix.velocity_enu, dtype=float),
-                   np.ascontiguousarray(fix.valid, dtype=np.bool_), gyro,
-                   self._gps_antenna, gps.station is not None, float(gps.latency_s), self._accel, self._gps_r, nis)
-        self.innovations["gps"].append((fix.t, nis))
+        return (np.ascontiguousarray(fix.position_enu, dtype=float), np.ascontiguousarray(fix.velocity_enu, dtype=float),
+                np.ascontiguousarray(fix.valid, dtype=np.bool_), self._gps_antenna, self._gps_r, np.empty(self.n))
 
-    def _baro_update(self, baro: BarometerSample) -> None:
+    def _baro_setup(self) -> None:
+        """The barometer update's constants, at its first sample (the pad pressure is the alignment's)."""
         b = self.barometer
         n = self.n
-        if self._baro_lagged is None:
-            # the sensor's discrete first-order lag, y ← βy + (1 − β)x with β = e^(−Δt/T) at every sample, run on
-            # the predicted height; against the current state it is a delay τ = Δt β/(1 − β) of the height
-            self._beta = math.exp(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
-            self._lag = b.period * self._beta / (1.0 - self._beta)
-            self._pad_altitude = np.ascontiguousarray(pressure_altitude(self.pad_pressure), dtype=float)
-            self._geo_z0 = np.ascontiguousarray(EARTH_RADIUS * self._z0 / (EARTH_RADIUS + self._z0))
-            # the noise and the quantisation of the pressure, Pa² (R = (dh/dp)² of it)
-            self._baro_var = np.ascontiguousarray(np.broadcast_to(
-                np.asarray(b.noise_pa) ** 2 + np.asarray(b.resolution_pa) ** 2 / 12.0, (n,)), dtype=float)
-            self._baro_lagged = np.zeros(n)
-            first = True
-        else:
-            first = False
-        nis = np.empty(n)
+        # the sensor's discrete first-order lag, y ← βy + (1 − β)x with β = e^(−Δt/T) at every sample, run on
+        # the predicted height; against the current state it is a delay τ = Δt β/(1 − β) of the height
+        beta = math.exp(-b.period / b.lag_s) if b.lag_s > 0 else 0.0
+        self._const[K.C_BARO_BETA], self._const[K.C_BARO_LAG] = beta, b.period * beta / (1.0 - beta)
+        ref = np.zeros((n, 3))
         # height above the pad from pressure, zeroed on the pad's average (a constant bias cancels)
-        baro_update(self.x, self.P, self._baro_lagged, first, self._beta, self._lag, EARTH_RADIUS, self._pad_altitude,
-                    self._geo_z0, np.ascontiguousarray(baro.pressure, dtype=float), self._baro_var, _T0 / _LAPSE, _P0,
-                    _EXPONENT, nis)
-        self.innovations["baro"].append((baro.t, nis))
+        ref[:, K.B_PAD_ALTITUDE] = pressure_altitude(self.pad_pressure)
+        ref[:, K.B_GEO_Z0] = EARTH_RADIUS * self._z0 / (EARTH_RADIUS + self._z0)
+        # the noise and the quantisation of the pressure, Pa² (R = (dh/dp)² of it)
+        ref[:, K.B_VARIANCE] = np.broadcast_to(np.asarray(b.noise_pa) ** 2 + np.asarray(b.resolution_pa) ** 2 / 12.0,
+                                               (n,))
+        self._baro_ref = ref
+        self._baro_lagged = np.zeros(n)
 
     def _mag_update(self, mag: MagnetometerSample) -> None:
         m = self.magnetometer

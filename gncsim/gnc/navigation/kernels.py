@@ -13,7 +13,13 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["propagate", "update", "gps_update", "baro_update", "enter_descent", "write_estimate", "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
+__all__ = ["propagate", "update", "gps_update", "baro_update", "enter_descent", "write_estimate", "filter_step",
+           "filter_output", "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT",
+           "T_Q_GYRO", "T_Q_ACCEL", "T_Q_GYRO_BIAS", "T_Q_ACCEL_BIAS", "T_Q_DESCENT", "T_SCALE", "N_TUNING",
+           "C_GRAVITY", "C_GRAVITY_K1", "C_GRAVITY_K2", "C_LAUNCH_ACCEL", "C_DESCENT_DELAY", "C_GPS_LATENCY",
+           "C_BARO_BETA", "C_BARO_LAG", "C_EARTH_RADIUS", "C_T0_OVER_LAPSE", "C_P0", "C_EXPONENT", "N_CONST",
+           "I_GYRO_LAST", "I_ACCEL_LAST", "I_GYRO", "I_ACCEL", "B_PAD_ALTITUDE", "B_GEO_Z0", "B_VARIANCE",
+           "STEP_ALL_LAUNCHED", "STEP_ENTERED_DESCENT"]
 
 X_P, X_V, X_Q, X_BG, X_BA = 0, 3, 6, 10, 13
 N_NOMINAL = 16
@@ -577,3 +583,92 @@ def enter_descent(x, p, mode, launched, falling_since, t, delay):
         else:
             falling_since[i] = np.inf
     return entered
+
+
+#: Columns of the filters' tuning block (N, N_TUNING): spectral densities ARW², VRW², gyro and accelerometer bias
+#: walks (3 each), the descent acceleration density and the covariance scale (the arguments of :func:`propagate`).
+T_Q_GYRO, T_Q_ACCEL, T_Q_GYRO_BIAS, T_Q_ACCEL_BIAS, T_Q_DESCENT, T_SCALE = 0, 3, 6, 9, 12, 13
+N_TUNING = 14
+#: Entries of the filters' constants (N_CONST,): gravity model, launch threshold, descent delay, GPS latency,
+#: the barometer's lag (β, τ), the Earth radius of the geopotential height and the pressure-altitude formula.
+(C_GRAVITY, C_GRAVITY_K1, C_GRAVITY_K2, C_LAUNCH_ACCEL, C_DESCENT_DELAY, C_GPS_LATENCY, C_BARO_BETA, C_BARO_LAG,
+ C_EARTH_RADIUS, C_T0_OVER_LAPSE, C_P0, C_EXPONENT) = range(12)
+N_CONST = 12
+#: Columns of the IMU buffer (N, 12): calibrated rate and specific force of the last sample, then of this one.
+I_GYRO_LAST, I_ACCEL_LAST, I_GYRO, I_ACCEL = 0, 3, 6, 9
+#: Columns of the barometer's references (N, 3): the pad's pressure altitude, the pad's geopotential height and
+#: the variance of the pressure (noise and quantisation), Pa².
+B_PAD_ALTITUDE, B_GEO_Z0, B_VARIANCE = 0, 1, 2
+#: Bits of :func:`filter_step`'s result.
+STEP_ALL_LAUNCHED, STEP_ENTERED_DESCENT = 1, 2
+
+
+@njit(cache=True)
+def filter_step(x, p, mode, launched, falling_since, any_falling, t, dt, first, rate, force, gain, imu, lever,
+                lever_x, tuning, const, nav, accel_out, use_gps, fix_position, fix_velocity, fix_valid, antenna,
+                has_antenna, gps_r, gps_nis, use_baro, baro_first, baro_lagged, baro_ref, pressure, baro_nis):
+    """One step of every filter (:meth:`ErrorStateEkf.step <gncsim.gnc.navigation.ekf.ErrorStateEkf.step>`) in one
+    call: the IMU sample calibrated, :func:`propagate`, descent mode (:func:`enter_descent`), then the GPS and
+    barometer updates when their samples are new (:func:`gps_update`, :func:`baro_update`), in place.
+
+    ``rate``, ``force`` (N, 3) are the raw IMU sample, ``gain`` (N, 6) the calibration 1/(1 + SF) of both triads;
+    ``imu`` (N, 12) keeps the calibrated samples (:data:`I_GYRO_LAST`, ...); ``lever[:, 0]`` is set to
+    ``lever_x``; ``tuning`` (N, :data:`N_TUNING`) and ``const`` (:data:`N_CONST`,) hold the parameters;
+    ``any_falling`` (1,) bool is set once every flight is launched and some estimated v_z is negative (the
+    descent-mode test runs from then on). Returns the bits :data:`STEP_ALL_LAUNCHED` and
+    :data:`STEP_ENTERED_DESCENT`.
+    """
+    n = x.shape[0]
+    for i in range(n):
+        for k in range(3):
+            if not first:
+                imu[i, I_GYRO_LAST + k] = imu[i, I_GYRO + k]
+                imu[i, I_ACCEL_LAST + k] = imu[i, I_ACCEL + k]
+            imu[i, I_GYRO + k] = rate[i, k] * gain[i, k]
+            imu[i, I_ACCEL + k] = force[i, k] * gain[i, 3 + k]
+            if first:
+                imu[i, I_GYRO_LAST + k] = imu[i, I_GYRO + k]
+                imu[i, I_ACCEL_LAST + k] = imu[i, I_ACCEL + k]
+        lever[i, 0] = lever_x
+    gyro = imu[:, I_GYRO:I_GYRO + 3]
+    all_launched = propagate(x, p, mode, imu[:, I_GYRO_LAST:I_GYRO_LAST + 3], gyro,
+                             imu[:, I_ACCEL_LAST:I_ACCEL_LAST + 3], imu[:, I_ACCEL:I_ACCEL + 3], dt, lever,
+                             const[C_GRAVITY], const[C_GRAVITY_K1], const[C_GRAVITY_K2],
+                             tuning[:, T_Q_GYRO:T_Q_GYRO + 3], tuning[:, T_Q_ACCEL:T_Q_ACCEL + 3],
+                             tuning[:, T_Q_GYRO_BIAS:T_Q_GYRO_BIAS + 3], tuning[:, T_Q_ACCEL_BIAS:T_Q_ACCEL_BIAS + 3],
+                             tuning[:, T_Q_DESCENT], tuning[:, T_SCALE], nav, accel_out, launched,
+                             const[C_LAUNCH_ACCEL])
+    result = STEP_ALL_LAUNCHED if all_launched else 0
+    if not any_falling[0] and all_launched:
+        for i in range(n):
+            if x[i, 5] < 0.0:
+                any_falling[0] = True
+    if any_falling[0]:
+        if enter_descent(x, p, mode, launched, falling_since, t, const[C_DESCENT_DELAY]):
+            result |= STEP_ENTERED_DESCENT
+    if use_gps:
+        gps_update(x, p, mode, fix_position, fix_velocity, fix_valid, gyro, antenna, has_antenna,
+                   const[C_GPS_LATENCY], accel_out, gps_r, gps_nis)
+    if use_baro:
+        baro_update(x, p, baro_lagged, baro_first, const[C_BARO_BETA], const[C_BARO_LAG], const[C_EARTH_RADIUS],
+                    baro_ref[:, B_PAD_ALTITUDE], baro_ref[:, B_GEO_Z0], pressure, baro_ref[:, B_VARIANCE],
+                    const[C_T0_OVER_LAPSE], const[C_P0], const[C_EXPONENT], baro_nis)
+    return result
+
+
+@njit(cache=True)
+def filter_output(x, p, imu, nav, updated, mass, nav_out, p_out, gyro_bias, accel_bias):
+    """The filters' outputs after :func:`filter_step` (and any update): the estimate (:func:`write_estimate` when
+    ``updated``, the mass column set to ``mass``) into ``nav_out`` (N, 14), P into ``p_out``, the biases."""
+    if updated:
+        write_estimate(x, imu[:, I_GYRO:I_GYRO + 3], nav)
+    for i in range(x.shape[0]):
+        for k in range(13):
+            nav_out[i, k] = nav[i, k]
+        nav_out[i, 13] = mass
+        for a in range(15):
+            for b in range(15):
+                p_out[i, a, b] = p[i, a, b]
+        for k in range(3):
+            gyro_bias[i, k] = x[i, X_BG + k]
+            accel_bias[i, k] = x[i, X_BA + k]

@@ -97,6 +97,7 @@ class Barometer(SensorBlock):
         self.reference_pressure = np.full(n, np.nan)
         self._lag = per_flight(self.lag_s, (), n, "lag_s")
         self._gain = self._lag_gain(self.period)
+        self._gains = {}  # interval → gain, for the intervals other than the period
         self._arrays = (per_flight(self.bias_pa, (), n, "bias_pa"), per_flight(self.noise_pa, (), n, "noise_pa"),
                         per_flight(self.resolution_pa, (), n, "resolution_pa"))
         self._eta = self.noise.stream(1)
@@ -120,7 +121,14 @@ class Barometer(SensorBlock):
         # the lag over the interval since the last sample: its period, or more when the loop thins the sensor
         dt = self.period if self._last_t is None else t - self._last_t
         self._last_t = t
-        gain = self._gain if abs(dt - self.period) < 1e-9 else self._lag_gain(dt)
+        if abs(dt - self.period) < 1e-9:
+            gain = self._gain
+        else:  # (thinned under the parachute: the same few intervals again and again)
+            gain = self._gains.get(dt)
+            if gain is None:
+                if len(self._gains) > 64:
+                    self._gains.clear()
+                gain = self._gains[dt] = self._lag_gain(dt)
         K.barometer_sample(p, self._filtered, self._first, gain, bias, noise, resolution, self._eta.next(), use,
                            self._ref_sum, float(self._ref_count), self.reference_pressure, _EXPONENT, measured,
                            altitude)

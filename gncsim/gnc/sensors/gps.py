@@ -16,13 +16,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...flight.truth import PlantTruth
+from ...flight.truth import TRUTH_COLUMNS, PlantTruth, truth_block
 from ..messages import GpsFix
 from . import kernels as K
 from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, cross, dcm_bi_batch, per_flight
 from .imu import lever_arm
 
 __all__ = ["Gps"]
+
+#: Where :func:`~.kernels.gps_sample_block` finds the CG's position, velocity, q_IB, ω_B, x_cg and acceleration.
+_TRUTH_COLUMNS = np.array([TRUTH_COLUMNS[f] for f in ("position_enu", "velocity_enu", "quaternion", "omega_body",
+                                                        "xcg", "accel_inertial")], dtype=np.int64)
 
 
 def _scalar(value):
@@ -110,10 +114,16 @@ class Gps(SensorBlock):
         n = self.n
         p, v, valid = np.empty((n, 3)), np.empty((n, 3)), np.empty(n, dtype=bool)
         latency, sigma_p, sigma_v, prob, vmax, zmax = self._arrays
-        K.gps_sample(truth.position_enu, truth.velocity_enu, truth.quaternion, truth.omega_body, truth.xcg,
-                     truth.accel_inertial, self.station is not None,
-                     0.0 if self.station is None else self.station, self.offset[0], self.offset[1], latency,
-                     sigma_p, sigma_v, prob, vmax, zmax, eta, u, p, v, valid)
+        block = truth_block(truth)
+        if block is not None:  # the flight loop's truth: one compiled call reads it
+            K.gps_sample_block(block, _TRUTH_COLUMNS, self.station is not None,
+                               0.0 if self.station is None else self.station, self.offset[0], self.offset[1], latency,
+                               sigma_p, sigma_v, prob, vmax, zmax, eta, u, p, v, valid)
+        else:
+            K.gps_sample(truth.position_enu, truth.velocity_enu, truth.quaternion, truth.omega_body, truth.xcg,
+                         truth.accel_inertial, self.station is not None,
+                         0.0 if self.station is None else self.station, self.offset[0], self.offset[1], latency,
+                         sigma_p, sigma_v, prob, vmax, zmax, eta, u, p, v, valid)
         return {"fix": GpsFix(t, p, v, valid)}
 
     def measurement_covariance(self) -> np.ndarray:

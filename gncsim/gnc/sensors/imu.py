@@ -32,12 +32,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...flight.truth import PlantTruth
+from ...flight.truth import TRUTH_COLUMNS, PlantTruth, truth_block
 from ..messages import ImuSample
 from . import kernels as K
 from .base import ERROR_STATE, N_ERROR_STATE, PerFlight, SensorBlock, cross, per_flight
 
 __all__ = ["InertialErrors", "Imu", "lever_arm", "imu_specific_force", "DEG", "SQRT_HOUR"]
+
+#: Where :func:`~.kernels.imu_sample_block` finds ω_B, ω̇_B, f_CG, x_cg and ẋ_cg in the truth block.
+_TRUTH_COLUMNS = np.array([TRUTH_COLUMNS[f] for f in ("omega_body", "omega_dot_body", "specific_force_body", "xcg",
+                                                        "xcg_rate")], dtype=np.int64)
 
 DEG = math.pi / 180.0
 """One degree, rad."""
@@ -237,9 +241,15 @@ class Imu(SensorBlock):
         dt = self.period if self._last_t is None else max(t - self._last_t, 0.0)
         self._last_t = t
         out = np.empty((self.n, 6))
-        K.imu_sample(truth.omega_body, truth.omega_dot_body, truth.specific_force_body, truth.xcg, truth.xcg_rate,
-                     self.station, self.offset[0], self.offset[1], self._coef[0], self._coef[1], self._eta.next(),
-                     self._walks[0], self._walks[1], "gyro" in self._bias_walk, "accel" in self._bias_walk, dt, out)
+        block = truth_block(truth)
+        if block is not None:  # the flight loop's truth: one compiled call reads it
+            K.imu_sample_block(block, _TRUTH_COLUMNS, self.station, self.offset[0], self.offset[1], self._coef[0],
+                               self._coef[1], self._eta.next(), self._walks[0], self._walks[1],
+                               "gyro" in self._bias_walk, "accel" in self._bias_walk, dt, out)
+        else:
+            K.imu_sample(truth.omega_body, truth.omega_dot_body, truth.specific_force_body, truth.xcg, truth.xcg_rate,
+                         self.station, self.offset[0], self.offset[1], self._coef[0], self._coef[1], self._eta.next(),
+                         self._walks[0], self._walks[1], "gyro" in self._bias_walk, "accel" in self._bias_walk, dt, out)
         return {"imu": ImuSample(t, out[:, :3], out[:, 3:])}
 
     def measurement_covariance(self) -> np.ndarray:

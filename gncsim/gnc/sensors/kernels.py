@@ -15,7 +15,8 @@ import math
 
 from numba import njit
 
-__all__ = ["round_half_even", "imu_sample", "magnetometer_sample", "barometer_sample", "gps_sample",
+__all__ = ["round_half_even", "imu_sample", "magnetometer_sample", "barometer_sample", "gps_sample", "imu_sample_block",
+           "gps_sample_block",
            "IMU_GAIN", "IMU_BIAS", "IMU_SIGMA", "IMU_BIAS_INSTABILITY", "IMU_CORRELATION_TIME", "IMU_RANGE",
            "IMU_RESOLUTION", "IMU_N_COEF"]
 
@@ -208,3 +209,27 @@ def gps_sample(position, velocity, quaternion, omega, xcg, accel, has_antenna, s
             for k in range(3):
                 out_position[i, k] = math.nan
                 out_velocity[i, k] = math.nan
+
+
+@njit(cache=True)
+def imu_sample_block(truth, cols, station, offset_y, offset_z, gyro, accel, eta, gyro_walk, accel_walk, has_gyro_walk,
+                     has_accel_walk, dt, out):
+    """:func:`imu_sample` reading the flight loop's truth block ``truth`` (N, N_TRUTH) itself.
+
+    ``cols`` holds the first columns of ω_B, ω̇_B, f_CG, x_cg and ẋ_cg in it
+    (:data:`gncsim.flight.truth.TRUTH_COLUMNS`).
+    """
+    w, wd, f, x, xr = cols[0], cols[1], cols[2], cols[3], cols[4]
+    imu_sample(truth[:, w:w + 3], truth[:, wd:wd + 3], truth[:, f:f + 3], truth[:, x], truth[:, xr], station, offset_y,
+               offset_z, gyro, accel, eta, gyro_walk, accel_walk, has_gyro_walk, has_accel_walk, dt, out)
+
+
+@njit(cache=True)
+def gps_sample_block(truth, cols, has_antenna, station, offset_y, offset_z, latency, sigma_position, sigma_velocity,
+                     output_probability, max_speed, max_altitude, eta, u, out_position, out_velocity, out_valid):
+    """:func:`gps_sample` reading the truth block ``truth`` itself; ``cols``: the first columns of the CG's
+    position, velocity (ENU), q_IB, ω_B, x_cg and acceleration (ENU)."""
+    p, v, q, w, x, a = cols[0], cols[1], cols[2], cols[3], cols[4], cols[5]
+    gps_sample(truth[:, p:p + 3], truth[:, v:v + 3], truth[:, q:q + 4], truth[:, w:w + 3], truth[:, x],
+               truth[:, a:a + 3], has_antenna, station, offset_y, offset_z, latency, sigma_position, sigma_velocity,
+               output_probability, max_speed, max_altitude, eta, u, out_position, out_velocity, out_valid)

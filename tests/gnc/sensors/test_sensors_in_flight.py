@@ -135,3 +135,29 @@ def test_a_flight_reads_the_same_noise_alone_and_in_a_batch(flown):
         single = np.array([getattr(m[port], field)[0] for _, m in sw.records[name]])
         in_batch = np.array([getattr(m[port], field)[1] for _, m in batch_sw.records[name]])
         np.testing.assert_array_equal(single, in_batch)
+
+
+@pytest.mark.parametrize("sensor, port", [("imu", "imu"), ("gps", "fix"), ("barometer", "baro")])
+def test_the_sensors_read_the_loops_truth_block_as_they_read_a_truth_made_of_its_fields(flown, sensor, port):
+    """In the loop a sensor reads the truth block in one compiled call; fed the same truth as a plain PlantTruth
+    (a test's or a team's), a fresh copy of it gives every recorded sample again, bit for bit."""
+    import copy
+    import dataclasses
+
+    from gncsim.flight.truth import truth_block
+
+    _, _, sw, probe, _ = flown
+    block = next(b for b in sw.blocks if b.name == sensor)
+    fresh = copy.deepcopy(block)
+    fresh.reset(1)
+    rows = sw.records[sensor]
+    assert len(rows) > 100
+    for t, msgs in rows:
+        truth = probe.truths[round(t, 9)]
+        assert truth_block(truth) is not None
+        plain = PlantTruth(**{f.name: getattr(truth, f.name) for f in dataclasses.fields(PlantTruth)})
+        assert truth_block(plain) is None
+        again = fresh.step(t, {"truth": plain})[port]
+        for f in dataclasses.fields(again):
+            np.testing.assert_array_equal(getattr(again, f.name), getattr(msgs[port], f.name),
+                                          err_msg=f"{sensor}.{f.name} at t = {t}")
