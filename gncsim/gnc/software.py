@@ -286,12 +286,19 @@ class FlightSoftware:
                 latest[_TRUTH] = truth
                 if record:
                     self.records.setdefault(PLANT, []).append((t, {"truth": truth}))
-            out = item.step(t, {port: latest[key] for port, key in item.wires})
-            if item.check:
+            if item.single_wire is None:
+                out = item.step(t, {port: latest[key] for port, key in item.wires})
+            else:
+                port, key = item.single_wire
+                out = item.step(t, {port: latest[key]})
+            if item.check:  # (checked: the ports it returns are the ones it declares)
                 item.validate(out)
-            keys = item.keys
-            for port, msg in out.items():
-                latest[keys[port]] = msg
+                keys = item.keys
+                for port, msg in out.items():
+                    latest[keys[port]] = msg
+            else:
+                for port, key in item.outputs:
+                    latest[key] = out[port]
             schedule.advance(t)
             if record:
                 self.records.setdefault(item.name, []).append((t, dict(out)))
@@ -341,12 +348,15 @@ class _Planned:
     ports and types at every call).
     """
 
-    __slots__ = ("block", "name", "schedule", "wires", "declared", "keys", "step", "check", "_always")
+    __slots__ = ("block", "name", "schedule", "wires", "single_wire", "declared", "keys", "outputs", "step", "check",
+                 "_always")
 
     def __init__(self, block, schedule: Schedule, wires: tuple):
         self.block, self.name, self.schedule, self.wires = block, block.name, schedule, wires
+        self.single_wire = wires[0] if len(wires) == 1 else None
         self.declared = dict(block.outputs)
         self.keys = {port: (block.name, port) for port in self.declared}
+        self.outputs = tuple(self.keys.items())  # (port, key in the latest messages), in declared order
         self.step = block.step
         self._always = not _built_in(block)
         self.check = True

@@ -254,6 +254,7 @@ class ErrorStateEkf(Block):
         self._gain = np.ascontiguousarray(np.concatenate(np.broadcast_arrays(
             np.broadcast_to(self.gyro_gain, (n, 3)), np.broadcast_to(self.accel_gain, (n, 3))), axis=1), dtype=float)
         self._gps_r = None
+        self._has_antenna = self.gps is not None and self.gps.station is not None
         self._last_fix_t = -math.inf
         self._last_baro_t = -math.inf
         self._last_mag_t = -math.inf
@@ -301,9 +302,9 @@ class ErrorStateEkf(Block):
     def step(self, t, inputs):
         """Propagate with the IMU sample, then the updates of the sensors that have a new sample.
 
-        The calibration, the propagation, the descent-mode test and the GPS and barometer updates are one
-        compiled call (:func:`~.kernels.filter_step`), the outputs another (:func:`~.kernels.filter_output`); the
-        magnetometer's update (on the pad only) runs between them.
+        The calibration, the propagation, the descent-mode test, the GPS and barometer updates and the outputs
+        are one compiled call (:func:`~.kernels.filter_step`); on the pad, a magnetometer update runs between it
+        and the outputs (:func:`~.kernels.filter_output`).
         """
         raw: ImuSample = inputs["imu"]
         mass, xcg = self.mass_profile.at(t)
@@ -334,12 +335,19 @@ class ErrorStateEkf(Block):
             pressure, baro_nis = np.ascontiguousarray(baro.pressure, dtype=float), np.empty(n)
         else:
             lagged, ref, pressure, baro_nis = self._no_baro
+        # a magnetometer update (on the pad, until every flight is launched) comes before the outputs
+        mag = inputs.get("mag")
+        mag_new = mag is not None and mag.t > self._last_mag_t
+        fused = not (mag_new and not self._all_launched)
+        nav, p = np.empty((n, 14)), np.empty((n, N_ERROR_STATE, N_ERROR_STATE))
+        gyro_bias, accel_bias = np.empty((n, 3)), np.empty((n, 3))
         flags = K.filter_step(self.x, self.P, self.mode, self.launched, self.falling_since, self._any_falling,
                               float(t), float(dt), first, np.ascontiguousarray(raw.angular_rate, dtype=float),
                               np.ascontiguousarray(raw.specific_force, dtype=float), self._gain, self._imu_buf,
                               self._lever_buf, float(xcg - self.imu.station), self._tuning, self._const, self._nav,
-                              self._accel, use_gps, *fix[:3], fix[3], self.gps is not None and self.gps.station is not None,
-                              fix[4], fix[5], use_baro, baro_first, lagged, ref, pressure, baro_nis)
+                              self._accel, use_gps, *fix[:3], fix[3], self._has_antenna, fix[4], fix[5], use_baro,
+                              baro_first, lagged, ref, pressure, baro_nis, fused, float(mass), nav, p, gyro_bias,
+                              accel_bias)
         self._all_launched = bool(flags & K.STEP_ALL_LAUNCHED)
         if flags & K.STEP_ENTERED_DESCENT:
             self._mode_out = self.mode.copy()
@@ -347,15 +355,14 @@ class ErrorStateEkf(Block):
             self.innovations["gps"].append((gps.t, fix[5]))
         if use_baro:
             self.innovations["baro"].append((baro.t, baro_nis))
-        updated = use_gps or use_baro
-        mag = inputs.get("mag")
-        if mag is not None and mag.t > self._last_mag_t and not self._all_launched:
-            self._last_mag_t = mag.t
-            self._mag_update(mag)
-            updated = True
-        nav, p = np.empty((n, 14)), np.empty((n, N_ERROR_STATE, N_ERROR_STATE))
-        gyro_bias, accel_bias = np.empty((n, 3)), np.empty((n, 3))
-        K.filter_output(self.x, self.P, self._imu_buf, self._nav, updated, float(mass), nav, p, gyro_bias, accel_bias)
+        if not fused:
+            updated = use_gps or use_baro
+            if mag_new and not self._all_launched:
+                self._last_mag_t = mag.t
+                self._mag_update(mag)
+                updated = True
+            K.filter_output(self.x, self.P, self._imu_buf, self._nav, updated, float(mass), nav, p, gyro_bias,
+                            accel_bias)
         return {"estimate": NavEstimate(t, nav, p), "filter": EkfState(t, gyro_bias, accel_bias, self._mode_out)}
 
     def _gps_inputs(self, fix: GpsFix, xcg: float) -> tuple:

@@ -604,9 +604,28 @@ STEP_ALL_LAUNCHED, STEP_ENTERED_DESCENT = 1, 2
 
 
 @njit(cache=True)
+def filter_output(x, p, imu, nav, updated, mass, nav_out, p_out, gyro_bias, accel_bias):
+    """The filters' outputs after :func:`filter_step` (and any update): the estimate (:func:`write_estimate` when
+    ``updated``, the mass column set to ``mass``) into ``nav_out`` (N, 14), P into ``p_out``, the biases."""
+    if updated:
+        write_estimate(x, imu[:, I_GYRO:I_GYRO + 3], nav)
+    for i in range(x.shape[0]):
+        for k in range(13):
+            nav_out[i, k] = nav[i, k]
+        nav_out[i, 13] = mass
+        for a in range(15):
+            for b in range(15):
+                p_out[i, a, b] = p[i, a, b]
+        for k in range(3):
+            gyro_bias[i, k] = x[i, X_BG + k]
+            accel_bias[i, k] = x[i, X_BA + k]
+
+
+@njit(cache=True)
 def filter_step(x, p, mode, launched, falling_since, any_falling, t, dt, first, rate, force, gain, imu, lever,
                 lever_x, tuning, const, nav, accel_out, use_gps, fix_position, fix_velocity, fix_valid, antenna,
-                has_antenna, gps_r, gps_nis, use_baro, baro_first, baro_lagged, baro_ref, pressure, baro_nis):
+                has_antenna, gps_r, gps_nis, use_baro, baro_first, baro_lagged, baro_ref, pressure, baro_nis,
+                outputs, mass, nav_out, p_out, gyro_bias, accel_bias):
     """One step of every filter (:meth:`ErrorStateEkf.step <gncsim.gnc.navigation.ekf.ErrorStateEkf.step>`) in one
     call: the IMU sample calibrated, :func:`propagate`, descent mode (:func:`enter_descent`), then the GPS and
     barometer updates when their samples are new (:func:`gps_update`, :func:`baro_update`), in place.
@@ -615,8 +634,9 @@ def filter_step(x, p, mode, launched, falling_since, any_falling, t, dt, first, 
     ``imu`` (N, 12) keeps the calibrated samples (:data:`I_GYRO_LAST`, ...); ``lever[:, 0]`` is set to
     ``lever_x``; ``tuning`` (N, :data:`N_TUNING`) and ``const`` (:data:`N_CONST`,) hold the parameters;
     ``any_falling`` (1,) bool is set once every flight is launched and some estimated v_z is negative (the
-    descent-mode test runs from then on). Returns the bits :data:`STEP_ALL_LAUNCHED` and
-    :data:`STEP_ENTERED_DESCENT`.
+    descent-mode test runs from then on). With ``outputs`` set, :func:`filter_output` follows in the same call
+    (``mass``, ``nav_out``, ... are its arguments; otherwise the caller calls it after an update of its own).
+    Returns the bits :data:`STEP_ALL_LAUNCHED` and :data:`STEP_ENTERED_DESCENT`.
     """
     n = x.shape[0]
     for i in range(n):
@@ -653,22 +673,6 @@ def filter_step(x, p, mode, launched, falling_since, any_falling, t, dt, first, 
         baro_update(x, p, baro_lagged, baro_first, const[C_BARO_BETA], const[C_BARO_LAG], const[C_EARTH_RADIUS],
                     baro_ref[:, B_PAD_ALTITUDE], baro_ref[:, B_GEO_Z0], pressure, baro_ref[:, B_VARIANCE],
                     const[C_T0_OVER_LAPSE], const[C_P0], const[C_EXPONENT], baro_nis)
+    if outputs:
+        filter_output(x, p, imu, nav, use_gps or use_baro, mass, nav_out, p_out, gyro_bias, accel_bias)
     return result
-
-
-@njit(cache=True)
-def filter_output(x, p, imu, nav, updated, mass, nav_out, p_out, gyro_bias, accel_bias):
-    """The filters' outputs after :func:`filter_step` (and any update): the estimate (:func:`write_estimate` when
-    ``updated``, the mass column set to ``mass``) into ``nav_out`` (N, 14), P into ``p_out``, the biases."""
-    if updated:
-        write_estimate(x, imu[:, I_GYRO:I_GYRO + 3], nav)
-    for i in range(x.shape[0]):
-        for k in range(13):
-            nav_out[i, k] = nav[i, k]
-        nav_out[i, 13] = mass
-        for a in range(15):
-            for b in range(15):
-                p_out[i, a, b] = p[i, a, b]
-        for k in range(3):
-            gyro_bias[i, k] = x[i, X_BG + k]
-            accel_bias[i, k] = x[i, X_BA + k]

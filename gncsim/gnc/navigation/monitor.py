@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 from ...dynamics import layout as L
-from ...flight.truth import PlantTruth
+from ...flight.truth import TRUTH_COLUMNS, PlantTruth, truth_block
 from ..blocks import Block
 from ..messages import NavEstimate
 from .attitude import attitude_error
@@ -23,6 +23,7 @@ from .attitude import attitude_error
 __all__ = ["NavigationErrorMonitor", "estimation_errors"]
 
 _LANDING_HEIGHT_M = 10.0
+_VZ, _AGL = TRUTH_COLUMNS["velocity_enu"] + 2, TRUTH_COLUMNS["altitude_agl"]
 
 
 @njit(cache=True)
@@ -41,6 +42,13 @@ def _events(vz, phase, agl, apogee_done, powered, landed, landing_height, apogee
             apogee_done[i] = True
         any_event = any_event or apogee[i] or landing[i]
     return any_event
+
+
+@njit(cache=True)
+def _events_block(truth, vz_col, agl_col, phase, apogee_done, powered, landed, landing_height, apogee, landing):
+    """:func:`_events` reading v_z and the height above the pad from the flight loop's truth block ``truth``."""
+    return _events(truth[:, vz_col], phase, truth[:, agl_col], apogee_done, powered, landed, landing_height, apogee,
+                   landing)
 
 
 def estimation_errors(estimate: NavEstimate, truth: PlantTruth) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -83,8 +91,15 @@ class NavigationErrorMonitor(Block):
         """Keep the errors of the flights that have just passed apogee or landed (computed only then)."""
         truth = inputs["truth"]
         events = self._events
-        if not _events(truth.velocity_enu[:, 2], np.asarray(truth.phase), truth.altitude_agl, self.done["apogee"],
-                       L.POWERED, L.LANDED, _LANDING_HEIGHT_M, events["apogee"], events["landing"]):
+        block = truth_block(truth)
+        if block is not None:  # the flight loop's truth: read in the compiled call
+            any_event = _events_block(block, _VZ, _AGL, truth.phase, self.done["apogee"], L.POWERED, L.LANDED,
+                                      _LANDING_HEIGHT_M, events["apogee"], events["landing"])
+        else:
+            any_event = _events(truth.velocity_enu[:, 2], np.asarray(truth.phase), truth.altitude_agl,
+                                self.done["apogee"], L.POWERED, L.LANDED, _LANDING_HEIGHT_M, events["apogee"],
+                                events["landing"])
+        if not any_event:
             return {}
         e_p, e_v, e_a = estimation_errors(inputs["estimate"], truth)
         for key, new in events.items():

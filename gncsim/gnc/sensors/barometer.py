@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from ...dynamics.altimeter import ISA_EXPONENT, ISA_LAPSE, ISA_P0, ISA_T0, standard_pressure_altitude
-from ...flight.truth import PlantTruth
+from ...flight.truth import TRUTH_COLUMNS, PlantTruth, truth_block
 from ..messages import BarometerSample
 from . import kernels as K
 from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, per_flight
@@ -29,6 +29,7 @@ from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, per_flight
 __all__ = ["Barometer", "pressure_altitude", "pressure_altitude_slope"]
 
 _T0, _LAPSE, _P0, _EXPONENT = ISA_T0, ISA_LAPSE, ISA_P0, ISA_EXPONENT
+_PRESSURE = TRUTH_COLUMNS["pressure"]
 
 
 def _scalar(value):
@@ -112,7 +113,9 @@ class Barometer(SensorBlock):
 
     def step(self, t, inputs):
         """One pressure sample and its altitude for every flight (:func:`~.kernels.barometer_sample`)."""
-        p = inputs["truth"].pressure
+        truth = inputs["truth"]
+        block = truth_block(truth)
+        p = truth.pressure if block is None else block[:, _PRESSURE]
         use = self._ref_count < self.reference_samples
         if use:
             self._ref_count += 1

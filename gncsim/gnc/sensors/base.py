@@ -96,7 +96,10 @@ class FlightNoise:
         """Standard normal draws, ``k`` per flight: (N, k)."""
         if self.n == 1:
             return self.generators[0].standard_normal((1, k))
-        return np.array([g.standard_normal(k) for g in self.generators]).reshape(self.n, k)
+        out = np.empty((self.n, k))
+        for g, row in zip(self.generators, out):  # (each row filled as standard_normal(k) would draw it)
+            g.standard_normal(out=row)
+        return out
 
     def uniform(self) -> np.ndarray:
         """One uniform draw in [0, 1) per flight: (N,)."""

@@ -231,6 +231,7 @@ class Imu(SensorBlock):
                 walks[key] = np.ascontiguousarray(self.noise.normal(3) * e.bias_instability, dtype=float)
         self._bias_walk = walks
         self._walks = (walks.get("gyro", np.zeros((n, 3))), walks.get("accel", np.zeros((n, 3))))
+        self._has_walk = ("gyro" in walks, "accel" in walks)
         self._coef = (self.gyro.coefficients(self.period, n), self.accelerometer.coefficients(self.period, n))
         self._eta = self.noise.stream(6 + 3 * len(walks))
         self._last_t = None
@@ -243,9 +244,8 @@ class Imu(SensorBlock):
         out = np.empty((self.n, 6))
         block = truth_block(truth)
         if block is not None:  # the flight loop's truth: one compiled call reads it
-            K.imu_sample_block(block, _TRUTH_COLUMNS, self.station, self.offset[0], self.offset[1], self._coef[0],
-                               self._coef[1], self._eta.next(), self._walks[0], self._walks[1],
-                               "gyro" in self._bias_walk, "accel" in self._bias_walk, dt, out)
+            K.imu_sample_block(block, _TRUTH_COLUMNS, self.station, self.offset[0], self.offset[1], *self._coef,
+                               self._eta.next(), *self._walks, *self._has_walk, dt, out)
         else:
             K.imu_sample(truth.omega_body, truth.omega_dot_body, truth.specific_force_body, truth.xcg, truth.xcg_rate,
                          self.station, self.offset[0], self.offset[1], self._coef[0], self._coef[1], self._eta.next(),

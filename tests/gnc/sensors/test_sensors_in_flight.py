@@ -161,3 +161,21 @@ def test_the_sensors_read_the_loops_truth_block_as_they_read_a_truth_made_of_its
         for f in dataclasses.fields(again):
             np.testing.assert_array_equal(getattr(again, f.name), getattr(msgs[port], f.name),
                                           err_msg=f"{sensor}.{f.name} at t = {t}")
+
+
+def test_the_navigation_monitor_reads_the_truth_block_as_it_reads_a_truth_made_of_its_fields(flown):
+    import copy
+    import dataclasses
+
+    _, _, sw, probe, _ = flown
+    monitor = next(b for b in sw.blocks if b.name == "navigation_error")
+    fresh = copy.deepcopy(monitor)
+    fresh.reset(1)
+    estimates = dict(sw.records["navigation"])
+    truths = dict(sw.records["plant"])
+    for t, _ in sw.records["navigation_error"]:
+        truth = truths[t]["truth"]
+        plain = PlantTruth(**{f.name: getattr(truth, f.name) for f in dataclasses.fields(PlantTruth)})
+        fresh.step(t, {"truth": plain, "estimate": estimates[t]["estimate"]})
+    np.testing.assert_equal(fresh.metrics(0), monitor.metrics(0))  # (NaN where undefined, in both)
+    assert math.isfinite(monitor.metrics(0)["apogee_attitude_error_deg"])
