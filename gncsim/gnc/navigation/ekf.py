@@ -268,6 +268,9 @@ class ErrorStateEkf(Block):
             self._tuning[:, col:col + 3] = np.broadcast_to(q, (n, 3))
         self._tuning[:, K.T_Q_DESCENT] = self.q_descent
         self._tuning[:, K.T_SCALE] = self.scale
+        # the densities as propagate() takes them (views of the tuning block)
+        self._q = tuple(self._tuning[:, c:c + 3] for c in (K.T_Q_GYRO, K.T_Q_ACCEL, K.T_Q_GYRO_BIAS, K.T_Q_ACCEL_BIAS))
+        self._q_descent = self._tuning[:, K.T_Q_DESCENT]
         self._const = np.zeros(K.N_CONST)
         self._const[[K.C_GRAVITY, K.C_GRAVITY_K1, K.C_GRAVITY_K2]] = self.gravity, self.gravity_k1, self.gravity_k2
         self._const[K.C_LAUNCH_ACCEL], self._const[K.C_DESCENT_DELAY] = _LAUNCH_ACCEL, self.descent_delay_s
