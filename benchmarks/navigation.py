@@ -4,9 +4,10 @@
 magnetometer 50 Hz, pad alignment over 30 s and the error-state EKF at 100 Hz. Prints, as medians of
 repeated in-process runs after a warm-up (``fly.median_time``):
 
-* the flight as the Monte Carlo flies it (no records: the flight software stops once the rocket is under
-  its parachute, the descent is one compiled call), with the EKF and, measured in the same run, with truth
-  navigation (the same sensors), and the time spent in the EKF's own steps;
+* the flight as the Monte Carlo flies it (no records), with the EKF (GPS, barometer and filter go on to
+  landing at 10 Hz under the parachute) and, measured in the same run, with truth navigation (the same
+  sensors; the flight software stops at the parachute and the descent is one compiled call), and the
+  time spent in the EKF's own steps;
 * the flight recorded to landing (what ``gncsim fly`` does), with the EKF;
 * the attitude error at apogee and the position error at landing of the example flight (its seed), and
   their spread over 20 seeds.
@@ -86,7 +87,7 @@ def main(argv=None):
                     args.repeat)
     recorded = _median(lambda: simulate(build_plant(model), _software(loaded, model, record=True), log=False),
                        max(args.repeat // 2, 3))
-    print(f"Calisto, sensors + EKF, to the parachute (Monte Carlo path): {flight * 1e3:.0f} ms "
+    print(f"Calisto, sensors + EKF, no records (Monte Carlo path): {flight * 1e3:.0f} ms "
           f"(the EKF's steps {in_ekf * 1e3:.0f} ms); same sensors with truth navigation {truth * 1e3:.0f} ms "
           f"(x{flight / truth:.2f})")
     print(f"Calisto, sensors + EKF, recorded to landing (gncsim fly): {recorded:.2f} s")

@@ -1,10 +1,10 @@
 """Speed of the flight software with sensors: one Calisto flight, its per-component cost, and a Monte Carlo.
 
-``rockets/calisto_sensors.yaml`` (IMU 100 Hz, barometer 50 Hz, GPS 10 Hz, magnetometer 50 Hz, truth
-navigation 100 Hz) is flown in process:
+``rockets/calisto_sensors.yaml`` (IMU 100 Hz, barometer 50 Hz, GPS 10 Hz, magnetometer 50 Hz, pad
+alignment and the EKF at 100 Hz) is flown in process:
 
-* the flight without records (as a Monte Carlo batch flies it: the loop ends at the parachute), with
-  records (as ``gncsim fly`` flies it: GPS and barometer go on to landing), the whole ``gncsim fly``
+* the flight without records (as a Monte Carlo batch flies it: the EKF runs under the parachute, so GPS,
+  barometer and filter go on to landing at 10 Hz), with records (as ``gncsim fly`` flies it), the whole ``gncsim fly``
   command with its log, and the passive flight (no flight software) for reference; medians after a
   warm-up;
 * the cost of each component per call, from an instrumented flight (each block's ``step`` and the
