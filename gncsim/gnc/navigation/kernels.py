@@ -13,7 +13,13 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["propagate", "update", "gps_update", "baro_update", "enter_descent", "write_estimate" "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT"]
+__all__ = ["propagate", "update", "gps_update", "baro_update", "enter_descent", "write_estimate", "filter_step",
+           "filter_output", "X_P", "X_V", "X_Q", "X_BG", "X_BA", "N_NOMINAL", "MODE_INERTIAL", "MODE_DESCENT",
+           "T_Q_GYRO", "T_Q_ACCEL", "T_Q_GYRO_BIAS", "T_Q_ACCEL_BIAS", "T_Q_DESCENT", "T_SCALE", "N_TUNING",
+           "C_GRAVITY", "C_GRAVITY_K1", "C_GRAVITY_K2", "C_LAUNCH_ACCEL", "C_DESCENT_DELAY", "C_GPS_LATENCY",
+           "C_BARO_BETA", "C_BARO_LAG", "C_EARTH_RADIUS", "C_T0_OVER_LAPSE", "C_P0", "C_EXPONENT", "N_CONST",
+           "I_GYRO_LAST", "I_ACCEL_LAST", "I_GYRO", "I_ACCEL", "B_PAD_ALTITUDE", "B_GEO_Z0", "B_VARIANCE",
+           "STEP_ALL_LAUNCHED", "STEP_ENTERED_DESCENT"]
 
 X_P, X_V, X_Q, X_BG, X_BA = 0, 3, 6, 10, 13
 N_NOMINAL = 16
@@ -53,6 +59,21 @@ def _rotate_quat(x, i0, rx, ry, rz):
     n3 = q0 * d3 + q1 * d2 - q2 * d1 + q3 * d0
     norm = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)
     x[i0], x[i0 + 1], x[i0 + 2], x[i0 + 3] = n0 / norm, n1 / norm, n2 / norm, n3 / norm
+
+
+@njit(cache=True, inline="always")
+def _nonzero_rows(a, count, col):
+    """The columns of the non-zero entries of every row of ``a`` (m, n), in order: ``col[r, :count[r]]``.
+
+    A product over them adds the same terms in the same order as the dense product that skips zeros.
+    """
+    for r in range(a.shape[0]):
+        c = 0
+        for k in range(a.shape[1]):
+            if a[r, k] != 0.0:
+                col[r, c] = k
+                c += 1
+        count[r] = c
 
 
 @njit(cache=True)
@@ -113,6 +134,8 @@ def propagate(x, p, mode, gyro_start, gyro_end, accel_start, accel, dt, lever, g
     qm = np.empty(4)
     f_mat = np.empty((15, 15))
     fp = np.empty((15, 15))
+    nz_count = np.empty(15, dtype=np.int64)
+    nz_col = np.empty((15, 15), dtype=np.int64)
     for i in range(n):
         xi = x[i]
         pi = p[i]
@@ -196,22 +219,21 @@ def propagate(x, p, mode, gyro_start, gyro_end, accel_start, accel, dt, lever, g
             f_mat[6, 7], f_mat[6, 8] = wz * dt, -wy * dt
             f_mat[7, 6], f_mat[7, 8] = -wz * dt, wx * dt
             f_mat[8, 6], f_mat[8, 7] = wy * dt, -wx * dt
-            # P ← F P Fᵀ
+            # P ← F P Fᵀ, over the non-zero entries of F only (in column order: the same sums)
+            _nonzero_rows(f_mat, nz_count, nz_col)
             for a in range(15):
                 for b in range(15):
                     acc = 0.0
-                    for k in range(15):
-                        fk = f_mat[a, k]
-                        if fk != 0.0:
-                            acc += fk * pi[k, b]
+                    for j in range(nz_count[a]):
+                        k = nz_col[a, j]
+                        acc += f_mat[a, k] * pi[k, b]
                     fp[a, b] = acc
             for a in range(15):
                 for b in range(a, 15):
                     acc = 0.0
-                    for k in range(15):
-                        fk = f_mat[b, k]
-                        if fk != 0.0:
-                            acc += fp[a, k] * fk
+                    for j in range(nz_count[b]):
+                        k = nz_col[b, j]
+                        acc += fp[a, k] * f_mat[b, k]
                     pi[a, b] = acc
                     pi[b, a] = acc
             # Q: velocity noise C diag(VRW² dt + (Δf Δt)²/12) Cᵀ, attitude ARW² dt + (Δω Δt)²/12, bias walks; the
@@ -274,9 +296,10 @@ def update(x, p, residual, h, r, use):
     """
     n = residual.shape[0]
     nis = np.full(n, np.nan)
+    ws = _workspace(residual.shape[1])
     for i in range(n):
         if use[i]:
-            nis[i] = _update_one(x[i], p[i], residual[i], h[i], r[i])
+            nis[i] = _update_ws(x[i], p[i], residual[i], h[i], r[i], ws)
     return nis
 
 
@@ -296,32 +319,56 @@ def write_estimate(x, gyro, out):
 
 
 @njit(cache=True)
+def _workspace(m):
+    """Scratch arrays of :func:`_update_ws` for a measurement of size ``m`` (allocated once per batch call)."""
+    return (np.empty((15, m)), np.empty((m, 2 * m)), np.empty((15, m)), np.empty(15), np.empty((15, 15)),
+            np.empty((15, 15)), np.empty((15, m)), np.empty((15, 15)), np.empty(15, dtype=np.int64),
+            np.empty((15, 15), dtype=np.int64), np.empty(m, dtype=np.int64), np.empty((m, 15), dtype=np.int64),
+            np.empty(15, dtype=np.bool_))
+
+
+@njit(cache=True)
 def _update_one(xi, pi, nu, hi, ri):
     """The Joseph-form update of one filter (``xi`` (16,), ``pi`` (15, 15) in place); returns its NIS.
 
     K = P Hᵀ S⁻¹ with S = H P Hᵀ + R; P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ, symmetrised; the error state K ν is
     injected into the nominal state (the attitude as a rotation of the body frame).
     """
+    return _update_ws(xi, pi, nu, hi, ri, _workspace(nu.shape[0]))
+
+
+@njit(cache=True)
+def _update_ws(xi, pi, nu, hi, ri, ws):
+    """:func:`_update_one` with its scratch arrays ``ws`` (:func:`_workspace`).
+
+    The products skip the zero entries of H and of I − K H (they add nothing); they add the other terms in
+    the order of the dense products.
+    """
+    ph, aug, k, dx, ikh, ap, kr, pn, nz_count, nz_col, h_count, h_col, h_used = ws
     m = nu.shape[0]
-    ph = np.zeros((15, m))
+    _nonzero_rows(hi, h_count, h_col)
+    for b in range(15):
+        h_used[b] = False
+    for j in range(m):
+        for q in range(h_count[j]):
+            h_used[h_col[j, q]] = True
     for a in range(15):
         for j in range(m):
             acc = 0.0
-            for b in range(15):
-                hb = hi[j, b]
-                if hb != 0.0:
-                    acc += pi[a, b] * hb
+            for q in range(h_count[j]):
+                b = h_col[j, q]
+                acc += pi[a, b] * hi[j, b]
             ph[a, j] = acc
     # S and its inverse (Gauss-Jordan with partial pivoting; m ≤ 6)
-    aug = np.zeros((m, 2 * m))
     for j in range(m):
         for l in range(m):
             acc = ri[j, l]
-            for b in range(15):
-                hb = hi[j, b]
-                if hb != 0.0:
-                    acc += hb * ph[b, l]
+            for q in range(h_count[j]):
+                b = h_col[j, q]
+                acc += hi[j, b] * ph[b, l]
             aug[j, l] = acc
+        for l in range(m):
+            aug[j, m + l] = 0.0
         aug[j, m + j] = 1.0
     for col in range(m):
         piv = col
@@ -341,7 +388,6 @@ def _update_one(xi, pi, nu, hi, ri):
                     for c in range(2 * m):
                         aug[r, c] -= f * aug[col, c]
     s_inv = aug[:, m:]
-    k = np.zeros((15, m))
     for a in range(15):
         for j in range(m):
             acc = 0.0
@@ -352,45 +398,42 @@ def _update_one(xi, pi, nu, hi, ri):
     for j in range(m):
         for l in range(m):
             nis += nu[j] * s_inv[j, l] * nu[l]
-    dx = np.zeros(15)
     for a in range(15):
         acc = 0.0
         for j in range(m):
             acc += k[a, j] * nu[j]
         dx[a] = acc
-    # Joseph form
-    ikh = np.zeros((15, 15))
+    # Joseph form; I − K H is the identity in the columns H does not touch
     for a in range(15):
         for b in range(15):
-            acc = 0.0
-            for j in range(m):
-                acc += k[a, j] * hi[j, b]
-            ikh[a, b] = -acc
+            if h_used[b]:
+                acc = 0.0
+                for j in range(m):
+                    acc += k[a, j] * hi[j, b]
+                ikh[a, b] = -acc
+            else:
+                ikh[a, b] = 0.0
         ikh[a, a] += 1.0
-    ap = np.zeros((15, 15))
+    _nonzero_rows(ikh, nz_count, nz_col)
     for a in range(15):
         for b in range(15):
             acc = 0.0
-            for c in range(15):
-                f = ikh[a, c]
-                if f != 0.0:
-                    acc += f * pi[c, b]
+            for q in range(nz_count[a]):
+                c = nz_col[a, q]
+                acc += ikh[a, c] * pi[c, b]
             ap[a, b] = acc
-    kr = np.zeros((15, m))
     for a in range(15):
         for j in range(m):
             acc = 0.0
             for l in range(m):
                 acc += k[a, l] * ri[l, j]
             kr[a, j] = acc
-    pn = np.zeros((15, 15))
     for a in range(15):
         for b in range(15):
             acc = 0.0
-            for c in range(15):
-                f = ikh[b, c]
-                if f != 0.0:
-                    acc += ap[a, c] * f
+            for q in range(nz_count[b]):
+                c = nz_col[b, q]
+                acc += ap[a, c] * ikh[b, c]
             for j in range(m):
                 acc += kr[a, j] * k[b, j]
             pn[a, b] = acc
@@ -436,6 +479,7 @@ def gps_update(x, p, mode, position, velocity, valid, gyro, antenna, has_antenna
     h = np.zeros((6, 15))
     nu = np.empty(6)
     c = np.empty((3, 3))
+    ws = _workspace(6)
     r0, r1, r2 = antenna[0], antenna[1], antenna[2]
     for i in range(n):
         xi = x[i]
@@ -481,7 +525,7 @@ def gps_update(x, p, mode, position, velocity, valid, gyro, antenna, has_antenna
         if not ok:
             nis[i] = np.nan
             continue
-        nis[i] = _update_one(xi, p[i], nu, h, r[i])
+        nis[i] = _update_ws(xi, p[i], nu, h, r[i], ws)
 
 
 @njit(cache=True)
@@ -496,6 +540,7 @@ def baro_update(x, p, lagged, first, beta, lag, earth_radius, pad_altitude, geo_
     h = np.zeros((1, 15))
     nu = np.empty(1)
     r = np.empty((1, 1))
+    ws = _workspace(1)
     for i in range(x.shape[0]):
         xi = x[i]
         z = xi[2]
@@ -511,7 +556,7 @@ def baro_update(x, p, lagged, first, beta, lag, earth_radius, pad_altitude, geo_
             continue
         dh = -t0_over_lapse * exponent * (pressure[i] / p0) ** (exponent - 1.0) / p0
         r[0, 0] = dh * dh * variance_pa[i]
-        nis[i] = _update_one(xi, p[i], nu, h, r)
+        nis[i] = _update_ws(xi, p[i], nu, h, r, ws)
 
 
 @njit(cache=True)
@@ -538,3 +583,96 @@ def enter_descent(x, p, mode, launched, falling_since, t, delay):
         else:
             falling_since[i] = np.inf
     return entered
+
+
+#: Columns of the filters' tuning block (N, N_TUNING): spectral densities ARW², VRW², gyro and accelerometer bias
+#: walks (3 each), the descent acceleration density and the covariance scale (the arguments of :func:`propagate`).
+T_Q_GYRO, T_Q_ACCEL, T_Q_GYRO_BIAS, T_Q_ACCEL_BIAS, T_Q_DESCENT, T_SCALE = 0, 3, 6, 9, 12, 13
+N_TUNING = 14
+#: Entries of the filters' constants (N_CONST,): gravity model, launch threshold, descent delay, GPS latency,
+#: the barometer's lag (β, τ), the Earth radius of the geopotential height and the pressure-altitude formula.
+(C_GRAVITY, C_GRAVITY_K1, C_GRAVITY_K2, C_LAUNCH_ACCEL, C_DESCENT_DELAY, C_GPS_LATENCY, C_BARO_BETA, C_BARO_LAG,
+ C_EARTH_RADIUS, C_T0_OVER_LAPSE, C_P0, C_EXPONENT) = range(12)
+N_CONST = 12
+#: Columns of the IMU buffer (N, 12): calibrated rate and specific force of the last sample, then of this one.
+I_GYRO_LAST, I_ACCEL_LAST, I_GYRO, I_ACCEL = 0, 3, 6, 9
+#: Columns of the barometer's references (N, 3): the pad's pressure altitude, the pad's geopotential height and
+#: the variance of the pressure (noise and quantisation), Pa².
+B_PAD_ALTITUDE, B_GEO_Z0, B_VARIANCE = 0, 1, 2
+#: Bits of :func:`filter_step`'s result.
+STEP_ALL_LAUNCHED, STEP_ENTERED_DESCENT = 1, 2
+
+
+@njit(cache=True)
+def filter_output(x, p, imu, nav, updated, mass, nav_out, p_out, gyro_bias, accel_bias):
+    """The filters' outputs after :func:`filter_step` (and any update): the estimate (:func:`write_estimate` when
+    ``updated``, the mass column set to ``mass``) into ``nav_out`` (N, 14), P into ``p_out``, the biases."""
+    if updated:
+        write_estimate(x, imu[:, I_GYRO:I_GYRO + 3], nav)
+    for i in range(x.shape[0]):
+        for k in range(13):
+            nav_out[i, k] = nav[i, k]
+        nav_out[i, 13] = mass
+        for a in range(15):
+            for b in range(15):
+                p_out[i, a, b] = p[i, a, b]
+        for k in range(3):
+            gyro_bias[i, k] = x[i, X_BG + k]
+            accel_bias[i, k] = x[i, X_BA + k]
+
+
+@njit(cache=True)
+def filter_step(x, p, mode, launched, falling_since, any_falling, t, dt, first, rate, force, gain, imu, lever,
+                lever_x, tuning, const, nav, accel_out, use_gps, fix_position, fix_velocity, fix_valid, antenna,
+                has_antenna, gps_r, gps_nis, use_baro, baro_first, baro_lagged, baro_ref, pressure, baro_nis,
+                outputs, mass, nav_out, p_out, gyro_bias, accel_bias):
+    """One step of every filter (:meth:`ErrorStateEkf.step <gncsim.gnc.navigation.ekf.ErrorStateEkf.step>`) in one
+    call: the IMU sample calibrated, :func:`propagate`, descent mode (:func:`enter_descent`), then the GPS and
+    barometer updates when their samples are new (:func:`gps_update`, :func:`baro_update`), in place.
+
+    ``rate``, ``force`` (N, 3) are the raw IMU sample, ``gain`` (N, 6) the calibration 1/(1 + SF) of both triads;
+    ``imu`` (N, 12) keeps the calibrated samples (:data:`I_GYRO_LAST`, ...); ``lever[:, 0]`` is set to
+    ``lever_x``; ``tuning`` (N, :data:`N_TUNING`) and ``const`` (:data:`N_CONST`,) hold the parameters;
+    ``any_falling`` (1,) bool is set once every flight is launched and some estimated v_z is negative (the
+    descent-mode test runs from then on). With ``outputs`` set, :func:`filter_output` follows in the same call
+    (``mass``, ``nav_out``, ... are its arguments; otherwise the caller calls it after an update of its own).
+    Returns the bits :data:`STEP_ALL_LAUNCHED` and :data:`STEP_ENTERED_DESCENT`.
+    """
+    n = x.shape[0]
+    for i in range(n):
+        for k in range(3):
+            if not first:
+                imu[i, I_GYRO_LAST + k] = imu[i, I_GYRO + k]
+                imu[i, I_ACCEL_LAST + k] = imu[i, I_ACCEL + k]
+            imu[i, I_GYRO + k] = rate[i, k] * gain[i, k]
+            imu[i, I_ACCEL + k] = force[i, k] * gain[i, 3 + k]
+            if first:
+                imu[i, I_GYRO_LAST + k] = imu[i, I_GYRO + k]
+                imu[i, I_ACCEL_LAST + k] = imu[i, I_ACCEL + k]
+        lever[i, 0] = lever_x
+    gyro = imu[:, I_GYRO:I_GYRO + 3]
+    all_launched = propagate(x, p, mode, imu[:, I_GYRO_LAST:I_GYRO_LAST + 3], gyro,
+                             imu[:, I_ACCEL_LAST:I_ACCEL_LAST + 3], imu[:, I_ACCEL:I_ACCEL + 3], dt, lever,
+                             const[C_GRAVITY], const[C_GRAVITY_K1], const[C_GRAVITY_K2],
+                             tuning[:, T_Q_GYRO:T_Q_GYRO + 3], tuning[:, T_Q_ACCEL:T_Q_ACCEL + 3],
+                             tuning[:, T_Q_GYRO_BIAS:T_Q_GYRO_BIAS + 3], tuning[:, T_Q_ACCEL_BIAS:T_Q_ACCEL_BIAS + 3],
+                             tuning[:, T_Q_DESCENT], tuning[:, T_SCALE], nav, accel_out, launched,
+                             const[C_LAUNCH_ACCEL])
+    result = STEP_ALL_LAUNCHED if all_launched else 0
+    if not any_falling[0] and all_launched:
+        for i in range(n):
+            if x[i, 5] < 0.0:
+                any_falling[0] = True
+    if any_falling[0]:
+        if enter_descent(x, p, mode, launched, falling_since, t, const[C_DESCENT_DELAY]):
+            result |= STEP_ENTERED_DESCENT
+    if use_gps:
+        gps_update(x, p, mode, fix_position, fix_velocity, fix_valid, gyro, antenna, has_antenna,
+                   const[C_GPS_LATENCY], accel_out, gps_r, gps_nis)
+    if use_baro:
+        baro_update(x, p, baro_lagged, baro_first, const[C_BARO_BETA], const[C_BARO_LAG], const[C_EARTH_RADIUS],
+                    baro_ref[:, B_PAD_ALTITUDE], baro_ref[:, B_GEO_Z0], pressure, baro_ref[:, B_VARIANCE],
+                    const[C_T0_OVER_LAPSE], const[C_P0], const[C_EXPONENT], baro_nis)
+    if outputs:
+        filter_output(x, p, imu, nav, use_gps or use_baro, mass, nav_out, p_out, gyro_bias, accel_bias)
+    return result

@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from ...dynamics.altimeter import ISA_EXPONENT, ISA_LAPSE, ISA_P0, ISA_T0, standard_pressure_altitude
-from ...flight.truth import PlantTruth
+from ...flight.truth import TRUTH_COLUMNS, PlantTruth, truth_block
 from ..messages import BarometerSample
 from . import kernels as K
 from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, per_flight
@@ -29,6 +29,7 @@ from .base import ERROR_STATE, N_ERROR_STATE, SensorBlock, per_flight
 __all__ = ["Barometer", "pressure_altitude", "pressure_altitude_slope"]
 
 _T0, _LAPSE, _P0, _EXPONENT = ISA_T0, ISA_LAPSE, ISA_P0, ISA_EXPONENT
+_PRESSURE = TRUTH_COLUMNS["pressure"]
 
 
 def _scalar(value):
@@ -97,6 +98,7 @@ class Barometer(SensorBlock):
         self.reference_pressure = np.full(n, np.nan)
         self._lag = per_flight(self.lag_s, (), n, "lag_s")
         self._gain = self._lag_gain(self.period)
+        self._gains = {}  # interval → gain, for the intervals other than the period
         self._arrays = (per_flight(self.bias_pa, (), n, "bias_pa"), per_flight(self.noise_pa, (), n, "noise_pa"),
                         per_flight(self.resolution_pa, (), n, "resolution_pa"))
         self._eta = self.noise.stream(1)
@@ -111,7 +113,9 @@ class Barometer(SensorBlock):
 
     def step(self, t, inputs):
         """One pressure sample and its altitude for every flight (:func:`~.kernels.barometer_sample`)."""
-        p = inputs["truth"].pressure
+        truth = inputs["truth"]
+        block = truth_block(truth)
+        p = truth.pressure if block is None else block[:, _PRESSURE]
         use = self._ref_count < self.reference_samples
         if use:
             self._ref_count += 1
@@ -120,7 +124,14 @@ class Barometer(SensorBlock):
         # the lag over the interval since the last sample: its period, or more when the loop thins the sensor
         dt = self.period if self._last_t is None else t - self._last_t
         self._last_t = t
-        gain = self._gain if abs(dt - self.period) < 1e-9 else self._lag_gain(dt)
+        if abs(dt - self.period) < 1e-9:
+            gain = self._gain
+        else:  # (thinned under the parachute: the same few intervals again and again)
+            gain = self._gains.get(dt)
+            if gain is None:
+                if len(self._gains) > 64:
+                    self._gains.clear()
+                gain = self._gains[dt] = self._lag_gain(dt)
         K.barometer_sample(p, self._filtered, self._first, gain, bias, noise, resolution, self._eta.next(), use,
                            self._ref_sum, float(self._ref_count), self.reference_pressure, _EXPONENT, measured,
                            altitude)
