@@ -130,5 +130,7 @@ design:
   objective: {control_effort: 1.0, control_rate: 0.1, drift: 1.0}
   constraints: {max_alpha_deg: 8}
   gains:
-    weights: {Q: [[1000, 0], [0, 1]], R: [[1]]}     # LQR weights on (yaw_angle, yaw_rate) and the command
-    roll: [0.5, 0.05]
+    # LQR weights on (yaw_angle, yaw_rate) and the command: R = 2 keeps the pitch/yaw loop stable on an estimate
+    # one sample late (spectral radius 0.9999 at most; R = 1 gives 1.037 at peak q and loses the tabs on the EKF)
+    weights: {Q: [[1000, 0], [0, 1]], R: [[2]]}
+    roll_weights: {Q: [[1, 0], [0, 0.0025]], R: [[4]]}  # roll LQR per breakpoint on (roll_angle, roll_rate); or roll: [kp, kd]

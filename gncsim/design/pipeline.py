@@ -67,7 +67,8 @@ class DesignResult:
 
     def summary(self) -> dict:
         """Solver status, iterations, time, objective, maximum defect, and per breakpoint the poles and margins
-        (and ``sampled_radius``: the loop with the servo lag sampled at :data:`SNIPPET_RATE_HZ`)."""
+        (and ``sampled_radius``: the loop with the servo lag sampled at :data:`SNIPPET_RATE_HZ`;
+        ``sampled_radius_delayed``: the same with the measurement one sample late)."""
         c = self.collocation
         return {
             "rocket": self.name, "solver_status": c.status, "converged": c.success, "iterations": c.iterations,
@@ -80,7 +81,7 @@ class DesignResult:
             "timings_s": dict(self.timings),
             "breakpoints": [{k: b[k] for k in ("velocity_fraction", "time", "K", "poles", "gain_margin_db",
                                                "phase_margin_deg", "hankel_kept", "hankel_dropped",
-                                               "sampled_radius")}
+                                               "sampled_radius", "sampled_radius_delayed")}
                             | ({"roll": b["roll"]} if "roll" in b else {})
                             for b in self.breakpoints],
         }
@@ -211,6 +212,7 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
         radius = sampled_radius(lm, gain.K, servos.servo.tau, SNIPPET_RATE_HZ)
         bp = {"velocity_fraction": float(f), "time": t, "x": x, "u": u, "linear": lm, "reduced": reduced,
               "sampled_radius": radius,
+              "sampled_radius_delayed": sampled_radius(lm, gain.K, servos.servo.tau, SNIPPET_RATE_HZ, 1),
               "K": gain.K.ravel().tolist(), "poles": [[float(p.real), float(p.imag)] for p in gain.poles],
               "gain_margin_db": gain.gain_margin_db, "phase_margin_deg": gain.phase_margin_deg,
               "hankel_kept": reduced.hankel_kept.tolist(), "hankel_dropped": reduced.hankel_dropped.tolist(),
@@ -236,6 +238,13 @@ def run_design(loaded, segments: int | None = None, breakpoints: int | None = No
                 raise DesignFailure(f"{where} is unstable in closed loop ({axis}): pole "
                                     f"{worst.real:.4g}{worst.imag:+.4g}j", col, result)
         radius_key = "sampled_radius_delayed" if on_estimate else "sampled_radius"
+        if on_estimate and not bp[radius_key] < 1.0:
+            # the pitch and yaw gains on an estimate one sample late: flown past this, the in-plane loop grows into
+            # a limit cycle that holds the shared tabs at their deflection and rate limits, and roll goes with it
+            raise DesignFailure(f"{where} is unstable in closed loop (yaw, with the {servos.servo.tau * 1e3:g} ms servo "
+                                f"lag sampled at {SNIPPET_RATE_HZ:g} Hz, on an estimate one sample late): spectral "
+                                f"radius {bp[radius_key]:.4f}; lower the angle weight or raise R in design.gains.weights",
+                                col, result)
         if roll_model is not None and not bp["roll"][radius_key] < 1.0:
             # the roll loop is fast enough for the servo lag and the sampling (and, on a navigation estimate, its
             # sample of delay) to break it: flown, such gains lose the roll axis, so the sampled loop is a

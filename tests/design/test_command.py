@@ -137,6 +137,22 @@ def test_on_a_navigation_estimate_the_roll_loop_must_survive_a_sample_of_delay(t
     assert "one sample late" in out.stderr and "spectral radius 1.0" in out.stderr and "Traceback" not in out.stderr
 
 
+def test_on_a_navigation_estimate_the_pitch_and_yaw_loop_must_survive_a_sample_of_delay(tmp_path):
+    # the EKF variant with the previous yaw weights (R = 1): stable sampled (radius 0.9999) but not one sample late
+    # (1.037 at peak q̄); flown on the EKF such gains grow into a limit cycle that holds the shared tabs at their
+    # limits (27 % of the burn and coast saturated) and lose roll (peak |p| 124 °/s), so the design refuses them there
+    ekf = FIN_TABS.parent / "fin_tabs_114in_ekf.yaml"
+    data = yaml.safe_load(ekf.read_text())
+    data["motor"]["file"] = str(DATA / data["motor"]["file"].removeprefix("data/"))
+    data["design"]["gains"]["weights"]["R"] = [[1.0]]
+    path = tmp_path / "rocket.yaml"
+    path.write_text(dump(data))
+    out = invoke(["design", path, "--out", tmp_path / "out"], cwd=tmp_path)
+    assert out.code == 1, out.stderr
+    assert "(yaw," in out.stderr and "one sample late" in out.stderr and "spectral radius 1.03" in out.stderr
+    assert "Traceback" not in out.stderr
+
+
 def _tilt_error_deg(result, reference_csv, heading):
     from gncsim.dynamics import layout as L
     from gncsim.gnc.controllers.signals import dcm_bi_batch
@@ -308,3 +324,38 @@ def test_write_puts_the_scheduled_controller_into_the_rocket_file(tmp_path):
     assert out.code == 0, out.stderr
     c = load_rocket_file(path).config.controller
     assert c.type == "scheduled" and c.schedule == "designs/schedule.json" and c.rate_hz == 200
+
+
+def test_the_designed_schedule_on_the_ekf_estimate_holds_roll_and_tracks_like_truth_navigation(designed, tmp_path):
+    # the EKF variant with its controller replaced by the designed schedule at 200 Hz, exactly as
+    # benchmarks/closed_loop_montecarlo.py builds it, in still air, against the same schedule on truth navigation
+    from gncsim.build import build_flight_software, build_model, build_plant
+    from gncsim.config.loader import load_rocket_file
+    from gncsim.flight.simulation import simulate
+
+    folder, summary = designed
+    assert all(b["sampled_radius_delayed"] < 1.0 for b in summary["breakpoints"])
+    flights = {}
+    for nav in ("ekf", "truth"):
+        data = yaml.safe_load((FIN_TABS.parent / "fin_tabs_114in_ekf.yaml").read_text())
+        data["motor"]["file"] = str(DATA / data["motor"]["file"].removeprefix("data/"))
+        del data["design"], data["environment"]["wind"]
+        if nav == "truth":
+            del data["sensors"], data["navigation"]
+        data["controller"] = {"type": "scheduled", "name": "attitude", "rate_hz": 200, "enable": "rail_exit",
+                              "disable": "apogee", "schedule": str(folder / "schedule.json")}
+        path = tmp_path / f"{nav}.yaml"
+        path.write_text(dump(data))
+        loaded = load_rocket_file(path)
+        model = build_model(loaded)
+        flights[nav] = simulate(build_plant(model), build_flight_software(loaded, model))
+    heading = np.array([1.0, 0.0, 0.0])
+    tilt = {k: _tilt_error_deg(r, folder / "reference.csv", heading) for k, r in flights.items()}
+    rms = {k: float(np.sqrt(np.mean(e ** 2))) for k, e in tilt.items()}
+    peak_p = {k: _peak_roll_rate_deg_s(r) for k, r in flights.items()}
+    # measured: peak |p| 39.9 °/s on the EKF (124 °/s with the previous yaw weights, R = 1), 1.3 °/s on truth; tilt
+    # from the reference 1.21° rms (5.1° peak) on the EKF, 1.22° (5.2°) on truth navigation
+    assert peak_p["truth"] < 2.5
+    assert peak_p["ekf"] < 50.0
+    assert rms["ekf"] < 2.0 and tilt["ekf"].max() < 8.0
+    assert abs(rms["ekf"] - rms["truth"]) < 0.5
