@@ -170,8 +170,7 @@ def test_a_key_named_like_a_union_tag_keeps_its_place_in_the_path(tag):
 
 
 @pytest.mark.parametrize("rocket, old, new, field", [
-    ("fin_tabs_114in.yaml", "    roll: [0.5, 0.05]", "    python: 'not a path'\n    roll: [0.5, 0.05]",
-     "design.gains.python"),
+    ("fin_tabs_114in.yaml", "    roll_weights:", "    python: 'not a path'\n    roll_weights:", "design.gains.python"),
     ("fin_tabs_114in.yaml", "controller:\n  type: pid\n", "controller:\n  type: python\n  python: 'not a path'\n",
      "controller.python"),
 ])
