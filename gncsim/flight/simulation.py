@@ -130,6 +130,7 @@ def _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, l
     # to the end alone, in one compiled call, exactly as if it were the only flight of the batch.
     finish_alone = not software.record and not software.runs_under_parachute()
     acts_on_plant = software.acts_on_plant
+    expels = software.expels_mass
     expelled = np.zeros(n)
     # per-panel loads (hinge moments, the deflections' force and moment): look-ups made only when messages are kept
     fin_loads = software.record and any(getattr(b, "needs_fin_loads", False) for b in software.blocks)
@@ -150,14 +151,16 @@ def _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, l
             delta, fm = software.plant_inputs(loop, n, plant.n_fins)
             # nothing acts once a flight is under its parachute or down
             off = phases >= L.DESCENT
-            delta[off] = 0.0
-            fm[off] = 0.0
+            if off.any():
+                delta[off] = 0.0
+                fm[off] = 0.0
             deltas[:] = delta
             actuator_fm[:] = fm
-            # gas the actuators threw overboard leaves the mass state: CG and inertia follow, eqs. (17)–(18)
-            used = software.expelled_mass(loop, n)
-            states[:, 13] -= used - expelled
-            expelled = used
+            if expels:
+                # gas the actuators threw overboard leaves the mass state: CG and inertia follow, eqs. (17)–(18)
+                used = software.expelled_mass(loop, n)
+                states[:, 13] -= used - expelled
+                expelled = used
         t_next = float(min(software.next_time(loop), t_stop))
         block = np.empty((n, N_TRUTH))
         if step_and_sample is None:  # resolved once: the arguments keep their types for the whole flight

@@ -186,6 +186,11 @@ class FlightSoftware:
         """Whether some block produces a plant input (fin deflections or a body force and moment)."""
         return any(issubclass(m, PLANT_INPUTS) for b in self.blocks for m in b.outputs.values())
 
+    @property
+    def expels_mass(self) -> bool:
+        """Whether some block outputs :class:`~gncsim.gnc.messages.ExpelledMass` (gas thrown overboard)."""
+        return any(issubclass(m, ExpelledMass) for b in self.blocks for m in b.outputs.values())
+
     def wiring(self) -> str:
         """The graph, one line per block in execution order: its rate, inputs with their sources, outputs."""
         lines = []
@@ -216,11 +221,16 @@ class FlightSoftware:
         for b in self.order:
             wires = tuple((c.input, (c.producer, c.output)) for c in self.connections if c.consumer == b.name)
             plan.append(_Planned(b, schedules[b.name], wires))
-        return _LoopState(schedules, {}, plan, list(schedules.values()))
+        # the output ports whose messages act on the plant, by kind (what plant_inputs and expelled_mass sum)
+        kinds = {mtype: frozenset((b.name, port) for b in self.blocks for port, m in b.outputs.items()
+                                  if issubclass(m, mtype)) for mtype in PLANT_INPUTS}
+        return _LoopState(schedules, {}, plan, list(schedules.values()),
+                          kinds[FinDeflections] | kinds[BodyForceMoment], kinds[ExpelledMass])
 
     def next_time(self, state: "_LoopState") -> float:
-        """The next sample instant of any block."""
-        return min([s.next_time for s in state.timeline], default=np.inf)
+        """The next sample instant of any block (kept by :meth:`step`, which has just read every schedule)."""
+        nxt = state.next
+        return min([s.next_time for s in state.timeline], default=np.inf) if nxt is None else nxt
 
     def runs_under_parachute(self) -> bool:
         """Whether a navigation block runs in the descent (its rate there, :func:`descent_rate`, is not 0).
@@ -262,6 +272,7 @@ class FlightSoftware:
         """Every flight of the batch is under its parachute: every block runs at its descent rate from now on."""
         for item in state.plan:
             item.schedule.thin(descent_rate(item.block))
+        state.next = None
 
     def step(self, state: "_LoopState", t: float, truth) -> bool:
         """Run every block due at ``t`` in order; returns whether any block ran.
@@ -275,9 +286,14 @@ class FlightSoftware:
         latest = state.latest
         record = self.record
         ran = False
+        nxt = np.inf  # the next instant of any block, for next_time
+        state.next = None  # (until this step is done)
         for item in state.plan:
             schedule = item.schedule
-            if schedule.next_time > due_before:
+            due = schedule.next_time
+            if due > due_before:
+                if due < nxt:
+                    nxt = due
                 continue
             if not ran:
                 ran = True
@@ -300,17 +316,22 @@ class FlightSoftware:
                 for port, key in item.outputs:
                     latest[key] = out[port]
             schedule.advance(t)
+            if schedule.next_time < nxt:
+                nxt = schedule.next_time
             if record:
                 self.records.setdefault(item.name, []).append((t, dict(out)))
+        state.next = nxt
         return ran
 
     def plant_inputs(self, state: "_LoopState", n: int, n_fins: int) -> tuple[np.ndarray, np.ndarray]:
         """Fin deflections ``(N, n_fins)`` and body force/moment ``(N, 6)``: the sums of the latest messages."""
         delta = np.zeros((n, max(n_fins, 1)))
         fm = np.zeros((n, 6))
-        for (producer, _), msg in state.latest.items():
-            if producer == PLANT:
+        ports = state.force_ports
+        for key, msg in state.latest.items():
+            if key not in ports:
                 continue
+            producer = key[0]
             if isinstance(msg, FinDeflections):
                 d = np.asarray(msg.delta, dtype=float)
                 if d.shape != (n, n_fins):
@@ -328,8 +349,9 @@ class FlightSoftware:
     def expelled_mass(self, state: "_LoopState", n: int) -> np.ndarray:
         """Mass ``(N,)`` the actuators have expelled since the start (RCS gas), kg: the sum of the latest messages."""
         total = np.zeros(n)
-        for (producer, _), msg in state.latest.items():
-            if producer != PLANT and isinstance(msg, ExpelledMass):
+        ports = state.mass_ports
+        for key, msg in state.latest.items():
+            if key in ports and isinstance(msg, ExpelledMass):
                 total += np.asarray(msg.mass, dtype=float)
         return total
 
@@ -385,6 +407,9 @@ class _LoopState:
     latest: dict[tuple[str, str], Message]
     plan: list = field(default_factory=list)  # _Planned, in execution order
     timeline: list = field(default_factory=list)  # the schedules, for the next instant
+    force_ports: frozenset = frozenset()  # (block, port) declaring fin deflections or a body force/moment
+    mass_ports: frozenset = frozenset()  # (block, port) declaring expelled mass
+    next: float | None = None  # the next instant of any block, as the last step left the schedules (None: unknown)
 
 
 #: Rate under the parachute of a sensor or navigation block that does not set its own, Hz (on its own grid).

@@ -260,3 +260,25 @@ def test_gncsim_blocks_are_checked_at_their_first_call_and_a_wrapped_step_at_eve
     sw = FlightSoftware([FixedDeflection(deflections=[0.0] * 4), act])
     with pytest.raises(RuntimeError, match="actuator 'actuator' returned FinDeflections on 'deflections'"):
         sw.step(sw.start(1), 0.0, truth=None)
+
+
+@pytest.mark.parametrize("rates", [(10.0, 30.0), (50.0, 20.0, 7.0), (100.0,)])
+def test_the_next_instant_is_the_earliest_schedule_after_every_step_and_the_descent(rates):
+    from gncsim.gnc.software import descent_rate
+
+    blocks = [RateGyro(f"gyro{i}", r) for i, r in enumerate(rates)]
+    sw = FlightSoftware(blocks)
+    state = sw.start(1)
+    truth = PlantTruth.__new__(PlantTruth)  # the gyros read the state only when they run
+    object.__setattr__(truth, "state", np.zeros((1, 14)))
+    grid = sorted({round(k / r, 12) for r in rates for k in range(int(2 * r) + 1)})
+    t = sw.next_time(state)
+    assert t == 0.0
+    for want in grid[1:12]:
+        assert sw.step(state, t, truth)
+        t = sw.next_time(state)
+        assert t == min(s.next_time for s in state.timeline)
+        assert t == pytest.approx(want, abs=1e-12)
+    sw.enter_descent(state)  # sensors thin to their descent rate: the instant is recomputed
+    assert sw.next_time(state) == min(s.next_time for s in state.timeline)
+    assert all(descent_rate(b) == 10.0 for b in blocks)

@@ -121,6 +121,7 @@ class FinServoActuator(Block):
         self.needs_fin_loads = True
         self._mixer_t = self.mixer.T
         self.servo = ServoBank(**servo)
+        self._every_panel = bool(np.array_equal(self.panels, np.arange(self.n_fins)))
         self._t = 0.0
 
     def reset(self, n):
@@ -140,8 +141,11 @@ class FinServoActuator(Block):
         self._t = t
         cmd = axis_command(self, inputs["command"], self._n)
         self.servo.set_command(cmd @ self._mixer_t)
-        delta = np.zeros((self._n, self.n_fins))
-        delta[:, self.panels] = out
+        if self._every_panel:   # the servo's output array is new at every sample: the message keeps it
+            delta = out
+        else:
+            delta = np.zeros((self._n, self.n_fins))
+            delta[:, self.panels] = out
         truth = inputs.get("truth")
         normal = getattr(truth, "fin_normal_force", None)
         if normal is None:
