@@ -17,18 +17,26 @@ The uncertainty section and the Monte Carlo file are part of the rocket-file
 schema (:mod:`gncsim.config.dispersions`); the packed parameter row, its
 couplings (section VII inter-dependencies) and its checks belong to the
 parameter table (:mod:`gncsim.flight.parameters`).
+
+The names below are imported from their modules on first use, so that a Monte Carlo worker, which
+needs only :mod:`.batch`, does not load the commands and the statistics (scipy.stats) with them.
 """
 
-from __future__ import annotations
+from ..lazy_exports import lazy_exports
 
-from ..flight.parameters import PARAMETERS
-from .batch import evaluate_batch
-from .commands import montecarlo_command, sweep_command
-from .requirements import check_requirements, parse_requirement
-from .runner import MonteCarloRun, run_montecarlo
-from .study import Study, load_study, make_study
-from .sweep import SweepAxis, parse_sweep_param, run_sweep
+#: Public name → the module that defines it.
+_EXPORTS = {
+    "PARAMETERS": "parameters",  # (the table of gncsim.flight.parameters)
+    "evaluate_batch": "batch",
+    "montecarlo_command": "commands", "sweep_command": "commands",
+    "check_requirements": "requirements", "parse_requirement": "requirements",
+    "MonteCarloRun": "runner", "run_montecarlo": "runner",
+    "Study": "study", "load_study": "study", "make_study": "study",
+    "SweepAxis": "sweep", "parse_sweep_param": "sweep", "run_sweep": "sweep",
+}
 
 __all__ = ["PARAMETERS", "load_study", "make_study", "Study", "run_montecarlo", "MonteCarloRun", "run_sweep",
            "SweepAxis", "parse_sweep_param", "parse_requirement", "check_requirements", "evaluate_batch",
            "montecarlo_command", "sweep_command"]
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())

@@ -29,7 +29,7 @@ from ..errors import GncsimInputError
 from ..flight.log import SUMMARY_KEYS, FlightLog
 from ..flight.parameters import apply_values, pack_params
 from ..flight.plant import Plant
-from ..flight.simulation import simulate
+from ..flight.passive import fly_passive
 from .software import batch_flight_software, block_metrics, check_software_values, metric_columns
 
 __all__ = ["OUTCOME_KEYS", "evaluate_batch", "fly_logged"]
@@ -145,7 +145,12 @@ def _fly(study, plant, members, model, values, seeds, reasons, log):
             reasons[i] = f"flight software could not be built: {type(exc).__name__}: {exc}"
         return []
     try:
-        res = simulate(plant, software, log=log, log_interval=1.0 if log else None)
+        if software is None:  # the plant compiled ahead of time when it is built (numba's JIT otherwise)
+            res = fly_passive(plant, log=log, log_interval=1.0 if log else None, build=False)
+        else:
+            from ..flight.simulation import simulate
+
+            res = simulate(plant, software, log=log, log_interval=1.0 if log else None)
     except Exception as exc:
         if len(members) == 1:
             reasons[members[0]] = f"simulation error: {type(exc).__name__}: {exc}"

@@ -9,7 +9,6 @@ seed and the sample index alone (``numpy.random.SeedSequence``).
 from __future__ import annotations
 
 import numpy as np
-from scipy.stats import qmc
 
 from ..registry import Registry
 
@@ -23,6 +22,8 @@ SAMPLERS = Registry("sampler", "(n: int, d: int, rng: numpy.random.Generator) ->
 def latin_hypercube(n: int, d: int, rng: np.random.Generator) -> np.ndarray:
     """Scrambled Latin Hypercube (``scipy.stats.qmc.LatinHypercube``): each of the ``n`` equal-probability
     strata of every parameter holds exactly one sample."""
+    from scipy.stats import qmc  # here, not at import: a Monte Carlo worker samples nothing
+
     return qmc.LatinHypercube(d, rng=rng).random(n)
 
 

@@ -150,7 +150,7 @@ def _disabled() -> bool:
     return os.environ.get(ENV_SWITCH, "").strip().lower() in ("0", "off", "no", "false")
 
 
-def advance_function(args, directory: Path | None = None) -> Callable:
+def advance_function(args, directory: Path | None = None, build: bool = True) -> Callable:
     """The compiled ``advance`` for the arguments ``args`` of one call: ahead of time if it can be, else JIT.
 
     Parameters
@@ -159,6 +159,9 @@ def advance_function(args, directory: Path | None = None) -> Callable:
         The arguments of :func:`gncsim.dynamics.kernel.advance`, in its order.
     directory : Path, optional
         Folder of the compiled modules (default :func:`cache_dir`).
+    build : bool
+        Build the module when it is not there yet (False: take the JIT then, without a word; what a
+        Monte Carlo worker does, so that no worker waits for a build).
 
     Returns
     -------
@@ -173,7 +176,7 @@ def advance_function(args, directory: Path | None = None) -> Callable:
         if key in _loaded:
             return _loaded[key]
         try:
-            fn = _load_or_build(spec, name, folder)
+            fn = _load_or_build(spec, name, folder) if build or (folder / (name + _SUFFIX)).exists() else None
         except AotUnavailable as exc:
             failed = folder / (name + ".failed")
             try:  # said once: later flights go straight to the JIT

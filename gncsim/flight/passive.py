@@ -38,7 +38,7 @@ def rows_needed(plant: Plant, log_interval: float) -> int:
 
 
 def fly_passive(plant: Plant, software=None, *, log: bool = True, log_interval: float | None = None,
-                t_end: float | None = None) -> BatchResult:
+                t_end: float | None = None, build: bool = True) -> BatchResult:
     """Fly every flight of ``plant``, without flight software, from ignition to landing.
 
     Parameters
@@ -53,6 +53,8 @@ def fly_passive(plant: Plant, software=None, *, log: bool = True, log_interval: 
         Minimum time between log rows, s. Default: the model's setting.
     t_end : float, optional
         Stop every flight at this time even if it has not landed.
+    build : bool
+        Build the plant compiled ahead of time if it is not there yet (False: numba's JIT then).
 
     Returns
     -------
@@ -71,5 +73,5 @@ def fly_passive(plant: Plant, software=None, *, log: bool = True, log_interval: 
     t_stop = float(np.max(plant.params[:, L.param_index("t_max")])) if t_end is None else float(t_end)
     args = (t_stop, states, phases, aux, events, plant.params, plant.tables, np.zeros((n, max(plant.n_fins, 1))),
             np.zeros((n, 6)), logbuf, log_n, float(log_interval))
-    advance_function(args)(*args)
+    advance_function(args, build=build)(*args)
     return BatchResult(plant=plant, states=states, phases=phases, events=events, log=logbuf, log_rows=log_n)

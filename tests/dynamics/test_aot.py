@@ -234,6 +234,17 @@ def test_fly_passive_refuses_flight_software(calisto_plant):
         fly_passive(calisto_plant, object())
 
 
+def test_without_build_a_missing_module_takes_the_jit_silently_and_builds_nothing(tmp_path, capsys, monkeypatch,
+                                                                                  calisto_plant):
+    def no_build(*a, **k):
+        raise AssertionError("a worker must not build the module")
+
+    monkeypatch.setattr(aot, "build_module", no_build)
+    aot._loaded.clear()
+    assert aot.advance_function(_arguments(calisto_plant), directory=tmp_path, build=False) is K.advance
+    assert list(tmp_path.iterdir()) == [] and capsys.readouterr().err == ""
+
+
 # ------------------------------------------------------------------------------- the compiled module
 
 @pytest.fixture(scope="module")
@@ -259,6 +270,33 @@ def test_the_compiled_module_flies_the_jits_flight_bit_for_bit(name, built, monk
     _same_batch(a, b)
     assert json.dumps(a.summary(), default=float) == json.dumps(b.summary(), default=float)
     assert len(list(built.glob("*" + aot._SUFFIX))) == 1  # every flight took the same module
+
+
+@pytest.mark.slow
+def test_a_monte_carlo_batch_flies_the_built_module_without_building(built, monkeypatch):
+    from gncsim.dispersion.batch import evaluate_batch
+    from gncsim.dispersion.runner import design
+    from gncsim.dispersion.study import load_study
+
+    study = load_study(ROCKETS / "calisto_montecarlo.yaml")
+    values, seeds = design(study, 6, 3)
+    monkeypatch.setenv(aot.ENV_SWITCH, "0")
+    jit = evaluate_batch(study, np.arange(6), values, seeds)
+    monkeypatch.delenv(aot.ENV_SWITCH)
+    monkeypatch.setenv(aot.ENV_DIR, str(built))
+    taken = []
+    real = aot.advance_function
+
+    def spy(args, directory=None, build=True):
+        fn = real(args, directory, build)
+        taken.append((build, fn is not K.advance))
+        return fn
+
+    monkeypatch.setattr("gncsim.flight.passive.advance_function", spy)
+    compiled = evaluate_batch(study, np.arange(6), values, seeds)
+    assert taken and all(t == (False, True) for t in taken)  # the built module, never a build
+    for key in jit:
+        np.testing.assert_array_equal(np.asarray(compiled[key]), np.asarray(jit[key]), err_msg=key)
 
 
 @pytest.mark.slow
