@@ -125,7 +125,7 @@ navigation: {type: ekf}
 # velocity fraction. `gncsim design` writes designs/fin_tabs_114in/schedule.json; its controller.yaml
 # flies it (controller: {type: scheduled, schedule: ...}).
 design:
-  segments: 50
+  segments: 80   # 80: the forward integration of the optimal control within 1 % (50: 1.9 %; docs/design.md)
   breakpoints: 10
   objective: {control_effort: 1.0, control_rate: 0.1, drift: 1.0}
   constraints: {max_alpha_deg: 8}

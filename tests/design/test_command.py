@@ -39,7 +39,9 @@ def test_design_writes_the_reference_the_schedule_the_summary_and_the_plots(desi
                  "reference.png", "gains_poles.png", "bode_00.png", "bode_09.png"):
         assert (folder / name).is_file(), name
     assert summary["converged"] and summary["max_defect"] < 1e-6
-    assert summary["segments"] == 50 and len(summary["breakpoints"]) == 10
+    assert summary["segments"] == 80 and len(summary["breakpoints"]) == 10
+    # the example's mesh: the continuous model flown with the optimal control stays within 1 % (0.0062 measured)
+    assert summary["forward_integration_max_error"] < 0.01
     assert summary["drift_m"] < 0.3 * summary["open_loop_drift_m"]
     for b in summary["breakpoints"]:
         assert max(p[0] for p in b["poles"]) < 0.0
