@@ -17,7 +17,7 @@ from ..dynamics.aot import advance_function
 from .log import BatchResult
 from .plant import Plant
 
-__all__ = ["rows_needed", "fly_passive"]
+__all__ = ["rows_needed", "flight_buffers", "fly_passive"]
 
 
 def rows_needed(plant: Plant, log_interval: float) -> int:
@@ -35,6 +35,23 @@ def rows_needed(plant: Plant, log_interval: float) -> int:
     if rate > 0.0:  # the steps also end at every altimeter sample
         descent += t_max / max(log_interval, 1.0 / rate)
     return int(ascent + descent) + 64
+
+
+def flight_buffers(plant: Plant, log: bool, log_interval: float | None, t_end: float | None) -> tuple:
+    """What a flight of ``plant`` starts from: its initial state and log buffers, the log interval and the end time.
+
+    Returns ``(states, phases, aux, events, logbuf, log_n, log_interval, t_stop)``, as
+    :func:`fly_passive` and :func:`gncsim.flight.simulation.simulate` hand them to the plant
+    (``log_interval`` default: the model's setting; ``t_stop`` default: the latest time limit of the batch).
+    """
+    states, phases, aux, events = plant.initial_state()
+    if log_interval is None:
+        log_interval = plant.model.settings.log_interval
+    rows = rows_needed(plant, log_interval) if log else 0
+    logbuf = np.zeros((plant.n, rows, L.N_LOG))
+    log_n = np.zeros(plant.n, dtype=np.int64)
+    t_stop = float(np.max(plant.params[:, L.param_index("t_max")])) if t_end is None else float(t_end)
+    return states, phases, aux, events, logbuf, log_n, float(log_interval), t_stop
 
 
 def fly_passive(plant: Plant, software=None, *, log: bool = True, log_interval: float | None = None,
@@ -63,15 +80,9 @@ def fly_passive(plant: Plant, software=None, *, log: bool = True, log_interval: 
     """
     if software is not None:
         raise ValueError("fly_passive flies without flight software; use gncsim.flight.simulation.simulate")
-    states, phases, aux, events = plant.initial_state()
+    states, phases, aux, events, logbuf, log_n, log_interval, t_stop = flight_buffers(plant, log, log_interval, t_end)
     n = plant.n
-    if log_interval is None:
-        log_interval = plant.model.settings.log_interval
-    rows = rows_needed(plant, log_interval) if log else 0
-    logbuf = np.zeros((n, rows, L.N_LOG))
-    log_n = np.zeros(n, dtype=np.int64)
-    t_stop = float(np.max(plant.params[:, L.param_index("t_max")])) if t_end is None else float(t_end)
     args = (t_stop, states, phases, aux, events, plant.params, plant.tables, np.zeros((n, max(plant.n_fins, 1))),
-            np.zeros((n, 6)), logbuf, log_n, float(log_interval))
+            np.zeros((n, 6)), logbuf, log_n, log_interval)
     advance_function(args, build=build)(*args)
     return BatchResult(plant=plant, states=states, phases=phases, events=events, log=logbuf, log_rows=log_n)

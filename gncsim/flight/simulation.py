@@ -29,26 +29,11 @@ from ..dynamics import kernel as K
 from ..dynamics import layout as L
 from ..gnc.software import FlightSoftware
 from .log import BatchResult
+from .passive import flight_buffers
 from .plant import Plant
 from .truth import N_TRUTH, advance_and_sample, entry_point, truth_from_block, truth_sample
 
 __all__ = ["simulate"]
-
-
-def _rows_needed(plant: Plant, log_interval: float) -> int:
-    ix = L.param_index
-    p = plant.params
-    dt = max(float(np.min(p[:, ix("dt")])), 1e-4)
-    dtd = max(float(np.min(p[:, ix("dt_descent")])), dt)
-    t_max = float(np.max(p[:, ix("t_max")]))
-    step = max(log_interval, dt)
-    # ascent at dt, descent at dt_descent; bounded by the time limit
-    ascent = min(t_max, 120.0) / step
-    descent = t_max / max(log_interval, dtd)
-    rate = float(np.max(p[:, ix("altimeter_rate")]))
-    if rate > 0.0:  # the steps also end at every altimeter sample
-        descent += t_max / max(log_interval, 1.0 / rate)
-    return int(ascent + descent) + 64
 
 
 def _finish(plant: Plant, idx: np.ndarray, t_stop: float, states, phases, aux, events, deltas, logbuf, log_n,
@@ -87,16 +72,10 @@ def simulate(plant: Plant, software: FlightSoftware | None = None, *, log: bool 
         Events, summaries and (if ``log``) the time history of every flight.
     """
     software = software or FlightSoftware()
-    states, phases, aux, events = plant.initial_state()
+    states, phases, aux, events, logbuf, log_n, log_interval, t_stop = flight_buffers(plant, log, log_interval, t_end)
     n = plant.n
     deltas = np.zeros((n, max(plant.n_fins, 1)))
     actuator_fm = np.zeros((n, 6))
-    if log_interval is None:
-        log_interval = plant.model.settings.log_interval
-    rows = _rows_needed(plant, log_interval) if log else 0
-    logbuf = np.zeros((n, rows, L.N_LOG))
-    log_n = np.zeros(n, dtype=np.int64)
-    t_stop = float(np.max(plant.params[:, L.param_index("t_max")])) if t_end is None else float(t_end)
 
     tables = plant.tables
 

@@ -71,21 +71,26 @@ def signal_table(signals, n: int) -> np.ndarray:
 
 
 @njit(cache=True)
+def _dcm_row(q0, q1, q2, q3, c, i):
+    """C_BI of eq. (6) of the quaternion (q0, q1, q2, q3), normalised first, into ``c[i]``."""
+    norm = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    q0, q1, q2, q3 = q0 / norm, q1 / norm, q2 / norm, q3 / norm
+    c[i, 0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
+    c[i, 0, 1] = 2.0 * (q1 * q2 + q0 * q3)
+    c[i, 0, 2] = 2.0 * (q1 * q3 - q0 * q2)
+    c[i, 1, 0] = 2.0 * (q1 * q2 - q0 * q3)
+    c[i, 1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
+    c[i, 1, 2] = 2.0 * (q2 * q3 + q0 * q1)
+    c[i, 2, 0] = 2.0 * (q1 * q3 + q0 * q2)
+    c[i, 2, 1] = 2.0 * (q2 * q3 - q0 * q1)
+    c[i, 2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+
+
+@njit(cache=True)
 def _dcm_bi_into(q, c):
     """C_BI of eq. (6) of every row of ``q`` ``(N, 4)`` into ``c`` ``(N, 3, 3)`` (the unit quaternion first)."""
     for i in range(q.shape[0]):
-        q0, q1, q2, q3 = q[i, 0], q[i, 1], q[i, 2], q[i, 3]
-        norm = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-        q0, q1, q2, q3 = q0 / norm, q1 / norm, q2 / norm, q3 / norm
-        c[i, 0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-        c[i, 0, 1] = 2.0 * (q1 * q2 + q0 * q3)
-        c[i, 0, 2] = 2.0 * (q1 * q3 - q0 * q2)
-        c[i, 1, 0] = 2.0 * (q1 * q2 - q0 * q3)
-        c[i, 1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-        c[i, 1, 2] = 2.0 * (q2 * q3 + q0 * q1)
-        c[i, 2, 0] = 2.0 * (q1 * q3 + q0 * q2)
-        c[i, 2, 1] = 2.0 * (q2 * q3 - q0 * q1)
-        c[i, 2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+        _dcm_row(q[i, 0], q[i, 1], q[i, 2], q[i, 3], c, i)
 
 
 def dcm_bi_batch(q: np.ndarray) -> np.ndarray:
@@ -104,18 +109,7 @@ def _measure(state, values, c, y, x, vertical):
         values[i, 0] = state[i, 10]
         values[i, 1] = state[i, 11]
         values[i, 2] = state[i, 12]
-        q0, q1, q2, q3 = state[i, 6], state[i, 7], state[i, 8], state[i, 9]
-        norm = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-        q0, q1, q2, q3 = q0 / norm, q1 / norm, q2 / norm, q3 / norm
-        c[i, 0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
-        c[i, 0, 1] = 2.0 * (q1 * q2 + q0 * q3)
-        c[i, 0, 2] = 2.0 * (q1 * q3 - q0 * q2)
-        c[i, 1, 0] = 2.0 * (q1 * q2 - q0 * q3)
-        c[i, 1, 1] = q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3
-        c[i, 1, 2] = 2.0 * (q2 * q3 + q0 * q1)
-        c[i, 2, 0] = 2.0 * (q1 * q3 + q0 * q2)
-        c[i, 2, 1] = 2.0 * (q2 * q3 - q0 * q1)
-        c[i, 2, 2] = q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3
+        _dcm_row(state[i, 6], state[i, 7], state[i, 8], state[i, 9], c, i)
         y[i, 1] = c[i, 2, 2]          # pitch: atan2(u_z, u_x), u_B = C_BI (0, 0, 1)
         x[i, 1] = c[i, 0, 2]
         y[i, 2] = -c[i, 1, 2]         # yaw: atan2(-u_y, u_x)
