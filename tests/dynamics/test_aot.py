@@ -98,13 +98,8 @@ def test_the_builder_rebuilds_arguments_of_the_same_numba_types(calisto_plant):
 
 # --------------------------------------------------------------------------------------------------- key
 
-def test_editing_a_compiled_source_changes_the_module_name(tmp_path, monkeypatch, calisto_plant):
-    files = []
-    for name in ("kernel.py", "forces.py"):
-        p = tmp_path / name
-        p.write_text(f"# {name}\n")
-        files.append(p)
-    monkeypatch.setattr(cache, "COMPILED_SOURCES", tuple(files))
+def test_editing_a_compiled_source_changes_the_module_name(two_compiled_sources, calisto_plant):
+    files = two_compiled_sources
     spec = aot.argument_spec(_arguments(calisto_plant))
     before = aot.module_name(spec)
     files[1].write_text("# forces.py, edited\n")

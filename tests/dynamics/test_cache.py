@@ -22,13 +22,8 @@ def test_the_entry_points_cache_is_stamped_with_the_digest_of_all_compiled_sourc
         assert loc.get_cache_path()
 
 
-def test_editing_any_compiled_source_changes_the_stamp(tmp_path, monkeypatch):
-    files = []
-    for name in ("kernel.py", "forces.py"):
-        p = tmp_path / name
-        p.write_text(f"# {name}\n")
-        files.append(p)
-    monkeypatch.setattr(cache, "COMPILED_SOURCES", tuple(files))
+def test_editing_any_compiled_source_changes_the_stamp(two_compiled_sources):
+    files = two_compiled_sources
     before = cache.sources_digest()
     assert cache.sources_digest() == before  # stable while nothing changes
     files[1].write_text("# forces.py, edited\n")

@@ -76,6 +76,18 @@ def _nonzero_rows(a, count, col):
         count[r] = c
 
 
+@njit(cache=True, inline="always")
+def _sparse_times(m, count, col, p, out):
+    """``out = m p`` for ``m`` (15, 15) over the non-zero entries of its rows (:func:`_nonzero_rows`), in column order."""
+    for a in range(15):
+        for b in range(15):
+            acc = 0.0
+            for j in range(count[a]):
+                k = col[a, j]
+                acc += m[a, k] * p[k, b]
+            out[a, b] = acc
+
+
 @njit(cache=True)
 def propagate(x, p, mode, gyro_start, gyro_end, accel_start, accel, dt, lever, gravity, grav_k1, grav_k2, q_gyro, q_accel,
               q_gyro_bias, q_accel_bias, q_descent, scale, nav_out, accel_out, launched, launch_accel):
@@ -221,13 +233,7 @@ def propagate(x, p, mode, gyro_start, gyro_end, accel_start, accel, dt, lever, g
             f_mat[8, 6], f_mat[8, 7] = wy * dt, -wx * dt
             # P ← F P Fᵀ, over the non-zero entries of F only (in column order: the same sums)
             _nonzero_rows(f_mat, nz_count, nz_col)
-            for a in range(15):
-                for b in range(15):
-                    acc = 0.0
-                    for j in range(nz_count[a]):
-                        k = nz_col[a, j]
-                        acc += f_mat[a, k] * pi[k, b]
-                    fp[a, b] = acc
+            _sparse_times(f_mat, nz_count, nz_col, pi, fp)
             for a in range(15):
                 for b in range(a, 15):
                     acc = 0.0
@@ -415,13 +421,7 @@ def _update_ws(xi, pi, nu, hi, ri, ws):
                 ikh[a, b] = 0.0
         ikh[a, a] += 1.0
     _nonzero_rows(ikh, nz_count, nz_col)
-    for a in range(15):
-        for b in range(15):
-            acc = 0.0
-            for q in range(nz_count[a]):
-                c = nz_col[a, q]
-                acc += ikh[a, c] * pi[c, b]
-            ap[a, b] = acc
+    _sparse_times(ikh, nz_count, nz_col, pi, ap)
     for a in range(15):
         for j in range(m):
             acc = 0.0

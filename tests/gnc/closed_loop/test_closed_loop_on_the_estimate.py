@@ -13,14 +13,11 @@ import pytest
 
 from gncsim.build import build_flight_software, build_model, build_plant
 from gncsim.config.loader import load_rocket_file
-from gncsim.dynamics import layout as L
 from gncsim.flight.simulation import simulate
-from gncsim.gnc.controllers.base import body_x_axis
 from gncsim.gnc.navigation import ErrorStateEkf
 from tests.hostile_cases import ROCKETS
+from tests.test_control_examples import _history  # time, true tilt and roll rate from the log
 
-P = L.LOG_COLUMNS.index("p_radps")
-Q0 = L.LOG_COLUMNS.index("q0")
 OMEGA = slice(10, 13)          # body rates in the plant's (and the estimate's) state layout
 
 
@@ -31,14 +28,6 @@ def _fly(name: str, control: bool, t_end: float):
     if software is not None:
         software.record = True
     return simulate(build_plant(model), software, t_end=t_end), software
-
-
-def _history(result):
-    """Time, true tilt of body x from its launch direction (deg) and true roll rate (deg/s) from the log."""
-    log = result.log[0, :result.log_rows[0]]
-    axis = body_x_axis(log[:, Q0:Q0 + 4])
-    tilt = np.degrees(np.arccos(np.clip(axis @ axis[0], -1.0, 1.0)))
-    return log[:, 0], tilt, np.degrees(log[:, P])
 
 
 def _estimated_and_true_rates(software):
