@@ -34,7 +34,6 @@ from pydantic import BaseModel, ValidationError
 
 from ..config.loader import LoadedRocket, format_path
 from ..config.paths import field_type, value_at
-from ..gnc.sensors.base import PerFlight
 from ..interval import NONNEGATIVE, Interval
 
 __all__ = ["SOFTWARE_SECTIONS", "NOT_DISPERSIBLE", "SoftwareParameter", "SOFTWARE_PARAMETERS", "is_software_path",
@@ -297,6 +296,8 @@ def _leaf_array(nominal, items: list, n: int) -> np.ndarray:
             out *= v.reshape((n,) + (1,) * base.ndim)
         else:
             out[(slice(None),) + tuple(rel)] = v
+    from ..gnc.sensors.base import PerFlight  # here: a passive Monte Carlo worker loads no flight software
+
     return PerFlight.of(out)
 
 

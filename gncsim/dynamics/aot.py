@@ -49,7 +49,7 @@ import numpy as np
 from .cache import sources_digest
 
 __all__ = ["ENV_SWITCH", "ENV_DIR", "AotUnavailable", "argument_spec", "module_name", "cache_dir",
-           "advance_function", "build_module"]
+           "advance_function", "ar1_filter_function", "build_module"]
 
 #: Environment variable: ``0``, ``off``, ``no`` or ``false`` takes numba's JIT always.
 ENV_SWITCH = "GNCSIM_AOT"
@@ -61,6 +61,8 @@ BUILD_TIMEOUT_S = 900.0
 _PACKAGE = Path(__file__).resolve().parent
 _SUFFIX = importlib.machinery.EXTENSION_SUFFIXES[0]
 _loaded: dict[str, Callable] = {}
+_modules: dict[str, object] = {}
+_filters: dict[str, Callable] = {}
 
 
 class AotUnavailable(RuntimeError):
@@ -195,6 +197,40 @@ def advance_function(args, directory: Path | None = None, build: bool = True) ->
     return advance
 
 
+def ar1_filter_function(directory: Path | None = None) -> Callable:
+    """The AR(1) filter of the turbulence draw (:func:`gncsim.dynamics.environment.ar1_filter`, eq. (11)), compiled.
+
+    Taken from a module already built for the current sources, whatever argument types of ``advance`` it
+    was built for (the filter's own types are fixed); else numba's JIT-compiled one. It never builds:
+    the turbulence is drawn before the plant's first call, whose arguments name the module.
+
+    Parameters
+    ----------
+    directory : Path, optional
+        Folder of the compiled modules (default :func:`cache_dir`).
+
+    Returns
+    -------
+    callable
+        ``ar1_filter(drive, rho)``, the same results either way.
+    """
+    if not _disabled():
+        key = str(directory)  # (the default folder is found once: a batch draws a flight at a time)
+        if key not in _filters:
+            folder = Path(directory) if directory is not None else cache_dir()
+            for path in sorted(folder.glob(f"advance_{sources_digest()[:16]}_*{_SUFFIX}")):
+                try:
+                    _filters[key] = _module(path.name[:-len(_SUFFIX)], path).ar1_filter
+                    break
+                except (AotUnavailable, AttributeError):
+                    continue
+        if key in _filters:
+            return _filters[key]
+    from .environment import ar1_filter
+
+    return ar1_filter
+
+
 def _load_or_build(spec: list, name: str, folder: Path) -> Callable | None:
     """The module's ``advance``; None when an earlier attempt failed; AotUnavailable when this one fails."""
     target = folder / (name + _SUFFIX)
@@ -216,13 +252,22 @@ def _load_or_build(spec: list, name: str, folder: Path) -> Callable | None:
 
 
 def _load(name: str, path: Path) -> Callable:
-    try:
-        spec = importlib.util.spec_from_file_location(name, path)
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-        return module.advance
-    except Exception as exc:  # a module that does not load is a module that is not there
-        raise AotUnavailable(f"{path} does not load: {exc}") from exc
+    return _module(name, path).advance
+
+
+def _module(name: str, path: Path):
+    """The extension module at ``path``, loaded once per process."""
+    key = str(path)
+    if key not in _modules:
+        try:
+            spec = importlib.util.spec_from_file_location(name, path)
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
+            module.advance  # noqa: B018 - a module without it is not one of these
+        except Exception as exc:  # a module that does not load is a module that is not there
+            raise AotUnavailable(f"{path} does not load: {exc}") from exc
+        _modules[key] = module
+    return _modules[key]
 
 
 def _c_compiler() -> str | None:

@@ -2,8 +2,9 @@
 
 ``python -m gncsim.dynamics.aot_build NAME FOLDER`` reads the argument types of
 :func:`gncsim.dynamics.kernel.advance` (:func:`gncsim.dynamics.aot.argument_spec`) as JSON on stdin
-and compiles that function with ``numba.pycc`` into ``FOLDER/NAME<extension suffix>``: the same
-Python function numba's JIT compiles, for the CPU family generally (no host-specific instructions)
+and compiles that function, with the AR(1) filter of the turbulence draw
+(:func:`gncsim.dynamics.environment.ar1_filter`), with ``numba.pycc`` into ``FOLDER/NAME<extension
+suffix>``: the same Python functions numba's JIT compiles, for the CPU family generally (no host-specific instructions)
 and without fast-math, so its flights are bit-identical to the JIT's. It prints nothing on success;
 on failure the last line of stderr says why.
 """
@@ -46,13 +47,14 @@ def example_arguments(spec: list) -> list:
 
 
 def build(spec: list, name: str, folder: str) -> None:
-    """Compile :func:`gncsim.dynamics.kernel.advance` for ``spec`` into the extension module ``name`` in ``folder``."""
+    """Compile :func:`gncsim.dynamics.kernel.advance` for ``spec``, and the AR(1) filter, into the extension module
+    ``name`` in ``folder``."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # numba.pycc's pending deprecation
         from numba import typeof, types
         from numba.pycc import CC
 
-        from . import kernel
+        from . import environment, kernel
 
         signature = types.int64(*[typeof(a) for a in example_arguments(spec)])
         cc = CC(name, source_module=kernel)
@@ -60,6 +62,8 @@ def build(spec: list, name: str, folder: str) -> None:
         cc.target_cpu = ""  # the CPU family, not this machine's model: the module may be read on another
         cc.verbose = False
         cc.export("advance", signature)(kernel.advance.py_func)
+        # the turbulence draw's filter, so that a flight or a Monte Carlo worker needs no numba to draw it
+        cc.export("ar1_filter", "f8[:,:](f8[:,:], f8)")(environment.ar1_filter.py_func)
         cc.compile()
 
 

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .jit import njit
 
 from . import layout as L
 from .interpolation import uniform_bracket
 
-__all__ = ["atmosphere_at", "wind_at"]
+__all__ = ["atmosphere_at", "wind_at", "ar1_filter"]
 
 
 @njit(cache=True, inline="always")
@@ -63,3 +65,21 @@ def wind_at(z_asl, prm, atm, turb_grid, turb_row):
         wn += ti * (turb_row[j, 1] + g * (turb_row[j + 1, 1] - turb_row[j, 1]))
         wu += ti * prm[L.P_TURB_KW] * (turb_row[j, 2] + g * (turb_row[j + 1, 2] - turb_row[j, 2]))
     return we, wn, wu
+
+
+@njit(cache=True)
+def ar1_filter(drive, rho):
+    """The AR(1) recursion of eq. (11), n_i = ρ n_{i-1} + d_i, down the rows of ``drive`` (n, m).
+
+    ``drive`` holds the innovations d_i = sqrt(1 − ρ²) σ(z_i) ξ_i (the first row σ(z_0) ξ_0); the result
+    has the shape of ``drive``. Compiled rather than taken from ``scipy.signal.lfilter``, whose import
+    (with ``scipy.stats``) would cost every Monte Carlo worker about 0.6 s; the sums are the same.
+    """
+    out = np.empty_like(drive)
+    n, m = drive.shape
+    for j in range(m):
+        out[0, j] = drive[0, j]
+    for i in range(1, n):
+        for j in range(m):
+            out[i, j] = drive[i, j] + rho * out[i - 1, j]
+    return out

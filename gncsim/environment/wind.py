@@ -86,8 +86,9 @@ def turbulence_samples(model: WindModel, top: float, rng: np.random.Generator | 
     xi = rng.standard_normal((n, 3))
     drive = math.sqrt(1.0 - rho * rho) * sigma[:, None] * xi
     drive[0] = sigma[0] * xi[0]
-    # eq. (11): n_i = ρ n_{i-1} + sqrt(1 - ρ²) σ(z_i) ξ_i, run as a first-order recursive filter
-    from scipy.signal import lfilter
+    # eq. (11): n_i = ρ n_{i-1} + sqrt(1 - ρ²) σ(z_i) ξ_i, compiled: ahead of time when the plant's module is
+    # built, so that drawing it needs no numba (:mod:`gncsim.dynamics.aot`)
+    from ..dynamics.aot import ar1_filter_function
 
-    out[:] = lfilter([1.0], [1.0, -rho], drive, axis=0)
+    out[:] = ar1_filter_function()(drive, rho)
     return out

@@ -49,6 +49,8 @@ def calisto_plant():
 def _fresh_process_state(monkeypatch):
     """Each test finds its modules itself (no module loaded by an earlier test), with the AOT path on."""
     monkeypatch.setattr(aot, "_loaded", {})
+    monkeypatch.setattr(aot, "_modules", {})
+    monkeypatch.setattr(aot, "_filters", {})
     monkeypatch.delenv(aot.ENV_SWITCH, raising=False)
 
 
@@ -362,3 +364,81 @@ def test_the_cli_without_a_compiler_flies_the_same_and_says_why_once(tmp_path):
     assert err.count("\n") == 1 and "no C compiler" in err
     again, err2 = _fly_json(env, tmp_path).communicate(timeout=600)
     assert json.loads(again) == json.loads(jit) and err2 == ""
+
+
+# ------------------------------------------------------------------ the turbulence draw's AR(1) filter
+
+def _drives():
+    rng = np.random.default_rng(11)
+    return [(rng.standard_normal((4002, 3)) * rng.uniform(0.0, 4.0, (4002, 1)), rho) for rho in (0.0, 0.5, 0.9, 0.999)]
+
+
+@pytest.mark.slow
+def test_the_built_modules_ar1_filter_is_the_jits_and_lfilters_bit_for_bit(built):
+    from scipy.signal import lfilter
+
+    from gncsim.dynamics.environment import ar1_filter
+
+    fn = aot.ar1_filter_function(built)
+    assert fn is not ar1_filter
+    for drive, rho in _drives():
+        got = fn(drive, rho)
+        assert got.tobytes() == ar1_filter(drive, rho).tobytes()
+        assert got.tobytes() == lfilter([1.0], [1.0, -rho], drive, axis=0).tobytes()
+
+
+def test_without_a_module_or_with_the_switch_the_ar1_filter_is_the_jits(tmp_path, monkeypatch):
+    from gncsim.dynamics.environment import ar1_filter
+
+    assert aot.ar1_filter_function(tmp_path) is ar1_filter
+    assert list(tmp_path.iterdir()) == []  # nothing is built for it
+    monkeypatch.setenv(aot.ENV_SWITCH, "0")
+    assert aot.ar1_filter_function(tmp_path) is ar1_filter
+
+
+def test_a_module_of_other_sources_is_not_taken_for_the_ar1_filter(tmp_path):
+    from gncsim.dynamics.environment import ar1_filter
+
+    (tmp_path / f"advance_{'0' * 16}_{'1' * 16}{aot._SUFFIX}").write_bytes(b"stale and broken")
+    assert aot.ar1_filter_function(tmp_path) is ar1_filter
+
+
+def test_a_module_that_does_not_load_is_not_taken_for_the_ar1_filter(tmp_path):
+    from gncsim.dynamics.environment import ar1_filter
+
+    (tmp_path / f"advance_{cache.sources_digest()[:16]}_{'1' * 16}{aot._SUFFIX}").write_bytes(b"not a shared object")
+    assert aot.ar1_filter_function(tmp_path) is ar1_filter
+
+
+WORKER_PROBE = """
+import json, sys
+import numpy as np
+from gncsim.dispersion.batch import evaluate_batch
+from gncsim.dispersion.study import load_study
+study = load_study(sys.argv[1])
+design = np.load(sys.argv[2])  # a worker is given its samples: it draws no design (scipy.stats.qmc)
+cols = evaluate_batch(study, np.arange(4), design["values"], design["seeds"])
+assert list(cols["status"]) == ["ok"] * 4, cols["status"]
+print(json.dumps(sorted(sys.modules)))
+"""
+
+
+@pytest.mark.slow
+def test_a_monte_carlo_batch_on_the_built_module_loads_neither_scipy_nor_numba(built, tmp_path):
+    """What a worker imports for a passive batch: the turbulence draw and the flights take the built module and
+    no flight software is loaded, so neither ``scipy.signal`` (with ``scipy.stats``) nor numba (with
+    ``scipy.linalg``) is, about 0.8 s of each worker's start."""
+    from gncsim.dispersion.runner import design
+    from gncsim.dispersion.study import load_study
+
+    source = ROCKETS / "calisto_montecarlo.yaml"
+    values, seeds = design(load_study(source), 4, 5)
+    np.savez(tmp_path / "design.npz", values=values, seeds=seeds)
+    env = dict(os.environ, PYTHONPATH=str(ROOT), **{aot.ENV_DIR: str(built)})
+    env.pop(aot.ENV_SWITCH, None)
+    done = subprocess.run([sys.executable, "-c", WORKER_PROBE, str(source), str(tmp_path / "design.npz")],
+                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    loaded = json.loads(done.stdout.strip().splitlines()[-1])
+    for name in ("scipy.signal", "scipy.stats", "scipy.linalg", "numba"):
+        assert not [m for m in loaded if m == name or m.startswith(name + ".")], f"the batch loaded {name}"
