@@ -24,9 +24,12 @@ __all__ = ["COMPILED_SOURCES", "sources_digest", "install"]
 
 _PACKAGE = Path(__file__).resolve().parent
 #: Every source file of compiled code that inlines this package's functions: the stamp of all their caches
-#: (``aot.py``, which only finds and loads the ahead-of-time compiled module, compiles nothing).
+#: (``aot.py``, which only finds and loads the ahead-of-time compiled module, compiles nothing), with the
+#: flight loop's compiled runs through the servo-only instants (``flight/servo_stretch.py``) and the servo
+#: functions they call (``gnc/actuators/servo.py``).
 COMPILED_SOURCES = tuple(sorted(p for p in _PACKAGE.glob("*.py") if p.name != "aot.py")) + (
-    _PACKAGE.parent / "flight" / "truth.py",)
+    _PACKAGE.parent / "flight" / "truth.py", _PACKAGE.parent / "flight" / "servo_stretch.py",
+    _PACKAGE.parent / "gnc" / "actuators" / "servo.py")
 
 
 def _stat_key() -> tuple:

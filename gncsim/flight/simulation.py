@@ -31,6 +31,7 @@ from ..gnc.software import FlightSoftware
 from .log import BatchResult
 from .passive import flight_buffers
 from .plant import Plant
+from .servo_stretch import ServoStretch
 from .truth import N_TRUTH, advance_and_sample, entry_point, truth_from_block, truth_sample
 
 __all__ = ["simulate"]
@@ -113,6 +114,8 @@ def _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, l
     expelled = np.zeros(n)
     # per-panel loads (hinge moments, the deflections' force and moment): look-ups made only when messages are kept
     fin_loads = software.record and any(getattr(b, "needs_fin_loads", False) for b in software.blocks)
+    # the instants at which only the fin servos run are flown in compiled runs where that is exactly this loop
+    stretch = ServoStretch.for_loop(software, loop, fin_loads)
     finished = np.zeros(n, dtype=bool)
     descent = False
     t = 0.0
@@ -145,9 +148,13 @@ def _fly(plant, software, n, states, phases, aux, events, deltas, actuator_fm, l
         if step_and_sample is None:  # resolved once: the arguments keep their types for the whole flight
             step_and_sample = entry_point(advance_and_sample, t_next, states, phases, aux, events, params, tables,
                                           deltas, actuator_fm, logbuf, log_n, log_interval, block)
-        running = step_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm,
-                                  logbuf, log_n, log_interval, block)
-        t = t_next
+        if stretch is not None and stretch.ready(t_next):
+            t, running = stretch.run(t_next, t_stop, states, phases, aux, events, params, tables, deltas,
+                                     actuator_fm, logbuf, log_n, log_interval, block)
+        else:
+            running = step_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm,
+                                      logbuf, log_n, log_interval, block)
+            t = t_next
         if running == 0 or t >= t_stop - 1e-12:
             break
         if phases[0] < L.DESCENT and n == 1:

@@ -1,0 +1,222 @@
+"""The flight loop's fast path through the instants at which only the fin servos run.
+
+A fin-tab rocket's servos run faster than anything else in its flight software (400 Hz against an
+IMU, a filter and a controller at 100 to 200 Hz): most sample instants of such a flight are instants
+at which only the servos integrate towards the command they hold and hand the plant new deflections
+(section IV.C: the actuator's dynamics, sampled at its own rate). Flown one instant at a time from
+Python, each of them costs the flight loop's dispatch, the servo block's call and the plant inputs'
+sum, several times the plant's own step. :class:`ServoStretch` flies a run of such instants in one
+compiled call: the plant's step to each instant (:func:`gncsim.flight.truth.advance_and_sample`), the
+servo's closed-form step there (the first-order model of :mod:`gncsim.gnc.actuators.servo`, its
+accounting and output shaft) and the new deflections, until another block is due, a flight goes under
+its parachute or lands, or a servo step needs what only the Python path computes.
+
+The results are those of the Python path, bit for bit (``tests/flight/test_servo_stretch.py``): the same
+compiled functions make the same operations in the same order. The one thing compiled code does not
+make alike is the exponential of the servo's decay, which the Python path takes from NumPy; the stretch
+takes NumPy's values too, computed beforehand for the step lengths of the run's instants, and a step
+whose exponent is not one of them (a servo that stops slewing within the step) ends the run there, so
+that the Python path takes that instant.
+
+The fast path is taken only where it is exactly the Python path: without records (no per-panel loads, no
+messages kept), with one fin servo block (first order, no deadband, gncsim's own
+:class:`~gncsim.gnc.actuators.fins.FinServoActuator`) as the only producer of fin deflections, and no
+actuator expelling mass.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..dynamics import layout as L
+from ..dynamics.jit import njit
+from ..gnc.actuators.fins import FinServoActuator
+from ..gnc.actuators.servo import _account, _first_order_end, _first_order_exponent
+from ..gnc.messages import FinDeflections, FinServoState
+from .truth import advance_and_sample, entry_point
+
+__all__ = ["ServoStretch"]
+
+#: Tolerance of a block's sample instant, s (:meth:`gncsim.gnc.blocks.Schedule.is_due`).
+DUE_TOLERANCE = 1e-9
+#: Most servo steps one run takes (the step lengths and decays are prepared for them).
+MAX_STEPS = 64
+#: Index of each result of the compiled run in its ``result`` array.
+R_T, R_RUNNING, R_COUNT, R_T_SERVO, R_STEPS = range(5)
+
+
+@njit(cache=True)
+def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n_under, h_known, exponent_known,
+                      decay_known, states, phases, aux, events, params, tables, deltas, actuator_fm, log, log_n,
+                      log_interval, block, command, position, rate, output, saturated, effort, saturation_time,
+                      peak_deflection, peak_rate, rate_limit, tau, lim, kind, half_play, backlash, panels, result):
+    """Fly the plant to ``t_next`` and on through every following instant at which only the fin servos are due.
+
+    At each instant: the plant's step there and its truth block (``block``), then, if only the servos are
+    due, their step with the held ``command`` (:mod:`gncsim.gnc.actuators.servo`) and the new deflections in
+    ``deltas`` (zero for a flight under its parachute), then the next instant, min(servo, ``t_other``,
+    ``t_stop``). Stops after the plant's step to an instant where another block is due (``t_other``), the
+    flight ends or ``t_stop`` is reached, the number of flights under their parachute is no longer
+    ``n_under``, or the servo step's decay is not among ``decay_known`` (NumPy's exponentials of
+    ``exponent_known`` for the step lengths ``h_known``). ``result`` gets the time reached, the flights
+    still running, the servo's next sample count, its last sample time and the number of servo steps
+    taken. Returns the servos' position, rate and output shaft after the last step (new arrays).
+    """
+    n, k = position.shape
+    position, rate, output = position.copy(), rate.copy(), output.copy()
+    steps = 0
+    running = 0
+    t = t_next
+    while True:
+        running = advance_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm, log,
+                                     log_n, log_interval, block)
+        t = t_next
+        if running == 0 or t >= t_stop - 1e-12:
+            break
+        under = 0
+        for i in range(n):
+            if phases[i] >= L.DESCENT:
+                under += 1
+        if under != n_under or t_other <= t + DUE_TOLERANCE or count * period > t + DUE_TOLERANCE:
+            break
+        if steps >= h_known.shape[0]:
+            break
+        h = t - t_servo
+        if h != h_known[steps]:
+            break
+        exponent = _first_order_exponent(h, command, position, rate_limit, tau, kind)
+        decay = np.empty((n, k))
+        known = True
+        for i in range(n):
+            for j in range(k):
+                e = exponent[i, j]
+                if e == exponent_known[i, steps]:
+                    decay[i, j] = decay_known[i, steps]
+                elif e == 0.0:
+                    decay[i, j] = 1.0  # (NumPy's exp of ±0)
+                else:
+                    known = False
+        if not known:
+            break
+        # the servo step of FinServoActuator.step / ServoBank.advance, in its order
+        _account(h, output, saturated, effort, saturation_time)
+        new_position, new_rate, new_output = np.empty((n, k)), np.empty((n, k)), np.empty((n, k))
+        _first_order_end(h, command, position, rate_limit, tau, lim, kind, decay, new_position, new_rate, output,
+                         new_output, half_play, backlash, peak_deflection, peak_rate)
+        position, rate, output = new_position, new_rate, new_output
+        t_servo = t
+        count += stride
+        steps += 1
+        # the plant inputs of FlightSoftware.plant_inputs: the sum over one producer, zero under the parachute
+        for i in range(n):
+            for c in range(deltas.shape[1]):
+                deltas[i, c] = 0.0
+            if phases[i] < L.DESCENT:
+                for j in range(k):
+                    deltas[i, panels[j]] = 0.0 + output[i, j]
+        t_next = min(min(count * period, t_other), t_stop)
+    result[R_T] = t
+    result[R_RUNNING] = running
+    result[R_COUNT] = count
+    result[R_T_SERVO] = t_servo
+    result[R_STEPS] = steps
+    return position, rate, output
+
+
+class ServoStretch:
+    """The fast path of one flight loop through its servo-only instants (see the module docstring).
+
+    Make one with :meth:`for_loop`, which gives None where the fast path would not be the Python path.
+    """
+
+    def __init__(self, software, loop, item, block):
+        self.software, self.loop, self.item, self.block = software, loop, item, block
+        self.servo = block.servo
+        self.schedule = item.schedule
+        self.others = [s for s in loop.timeline if s is not item.schedule]
+        self.deflections_key = (block.name, "deflections")
+        self.state_key = (block.name, "state")
+        self._panels = np.ascontiguousarray(block.panels, dtype=np.int64)
+        self._result = np.zeros(5)
+        self._compiled = None
+
+    @classmethod
+    def for_loop(cls, software, loop, fin_loads: bool) -> "ServoStretch | None":
+        """The fast path of ``loop`` (from ``software.start``), or None where it does not apply."""
+        if software.record or fin_loads or software.expels_mass:
+            return None
+        items = [it for it in loop.plan if type(it.block) is FinServoActuator]
+        if len(items) != 1:
+            return None
+        item = items[0]
+        block = item.block
+        servo = block.servo
+        outputs = {b.name: b.outputs for b in software.blocks}
+        deflection_ports = {key for key in loop.force_ports if issubclass(outputs[key[0]][key[1]], FinDeflections)}
+        if deflection_ports != {(block.name, "deflections")}:
+            return None
+        if servo.order != 1 or servo.deadband != 0.0 or servo.output.shape[1] >= 8:
+            return None
+        if getattr(item.step, "__func__", None) is not FinServoActuator.step:  # (not a wrapped or replaced step)
+            return None
+        return cls(software, loop, item, block)
+
+    def ready(self, t_next: float) -> bool:
+        """Whether the instant ``t_next`` is one at which only the servos are due (the fast path's use)."""
+        if self.item.check:  # (the block's outputs are checked at its first call, in the Python path)
+            return False
+        s = self.schedule.next_time
+        return s <= t_next + DUE_TOLERANCE and self._t_other() > t_next + DUE_TOLERANCE
+
+    def _t_other(self) -> float:
+        return min([s.next_time for s in self.others], default=np.inf)
+
+    def run(self, t_next, t_stop, states, phases, aux, events, params, tables, deltas, actuator_fm, logbuf, log_n,
+            log_interval, block):
+        """Fly from ``t_next`` through the servo-only instants after it; returns ``(t, running)`` where it stopped.
+
+        The plant is at the returned time with its truth in ``block``, as after the Python path's plant step
+        there; the servos, their schedule and their latest messages are as the Python path leaves them.
+        """
+        sched, servo, fins = self.schedule, self.servo, self.block
+        t_other = self._t_other()
+        # the servo instants before the next other block's, and NumPy's decay for each step length
+        counts = sched.count + sched.stride * np.arange(1, MAX_STEPS)
+        times = np.concatenate([[sched.next_time], counts * sched.period])  # (as Schedule.advance makes them)
+        times = times[times < min(t_other, t_stop)]
+        h_known = times - np.concatenate([[fins._t], times[:-1]])  # (as FinServoActuator.step makes them)
+        with np.errstate(divide="ignore", invalid="ignore"):  # (an ideal servo, τ = 0, takes no decay)
+            exponent_known = -h_known[None, :] / servo._tau
+            decay_known = np.exp(exponent_known)
+        n_under = int(np.count_nonzero(phases >= L.DESCENT))
+        args = (float(t_next), float(t_stop), float(t_other), int(sched.count), int(sched.stride), float(sched.period),
+                float(fins._t), n_under, h_known, exponent_known, decay_known, states, phases, aux, events, params,
+                tables, deltas, actuator_fm, logbuf, log_n, float(log_interval), block, servo.command, servo.position,
+                servo.rate, servo.output, servo.saturated, servo.effort, servo.saturation_time, servo.peak_deflection,
+                servo.peak_rate, servo._rate, servo._tau, servo._lim, servo._kind, 0.5 * servo.backlash,
+                servo.backlash > 0.0, self._panels, self._result)
+        if self._compiled is None:
+            self._compiled = entry_point(fly_servo_stretch, *args)
+        position, rate, output = self._compiled(*args)
+        r = self._result
+        steps = int(r[R_STEPS])
+        if steps:
+            t_servo = float(r[R_T_SERVO])
+            servo.position, servo.rate, servo.output = position, rate, output
+            fins._t = t_servo
+            sched.last_time = t_servo
+            sched.count = int(r[R_COUNT])
+            if sched.next_time != np.inf:
+                sched.next_time = sched.count * sched.period
+            if fins._every_panel:
+                delta = output
+            else:
+                delta = np.zeros((output.shape[0], fins.n_fins))
+                delta[:, fins.panels] = output
+            latest = self.loop.latest
+            latest[self.deflections_key] = FinDeflections(t_servo, delta)
+            latest[self.state_key] = FinServoState(t_servo, commanded=servo.command, actual=output, rate=servo.rate,
+                                                   saturated=servo.saturated, hinge_moment=fins._no_hinge,
+                                                   force_moment=fins._no_loads)
+        self.loop.next = None
+        return float(r[R_T]), int(r[R_RUNNING])
