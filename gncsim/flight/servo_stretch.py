@@ -14,9 +14,10 @@ its parachute or lands, or a servo step needs what only the Python path computes
 The results are those of the Python path, bit for bit (``tests/flight/test_servo_stretch.py``): the same
 compiled functions make the same operations in the same order. The one thing compiled code does not
 make alike is the exponential of the servo's decay, which the Python path takes from NumPy; the stretch
-takes NumPy's values too, computed beforehand for the step lengths of the run's instants, and a step
-whose exponent is not one of them (a servo that stops slewing within the step) ends the run there, so
-that the Python path takes that instant.
+takes NumPy's values too, from a table of exp(−h/τ) by step length h (the servo instants are multiples
+of one period apart, so h takes a handful of values, each learnt the first time it is met). A step whose
+exponent is not in the table (a new step length, or a servo that stops slewing within the step) ends
+the run there, so that the Python path takes that instant.
 
 The fast path is taken only where it is exactly the Python path: without records (no per-panel loads, no
 messages kept), with one fin servo block (first order, no deadband, gncsim's own
@@ -39,15 +40,17 @@ __all__ = ["ServoStretch"]
 
 #: Tolerance of a block's sample instant, s (:meth:`gncsim.gnc.blocks.Schedule.is_due`).
 DUE_TOLERANCE = 1e-9
-#: Most servo steps one run takes (the step lengths and decays are prepared for them).
-MAX_STEPS = 64
-#: Index of each result of the compiled run in its ``result`` array.
-R_T, R_RUNNING, R_COUNT, R_T_SERVO, R_STEPS = range(5)
+#: Most distinct servo step lengths a flight keeps NumPy's decays for (the steps are multiples of one
+#: period apart, so their lengths take a handful of values).
+TABLE_SIZE = 32
+#: Index of each result of the compiled run in its ``result`` array (R_MISSING: the step length whose
+#: decay was not in the table, NaN if none was missing).
+R_T, R_RUNNING, R_COUNT, R_T_SERVO, R_STEPS, R_MISSING = range(6)
 
 
 @njit(cache=True)
-def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n_under, h_known, exponent_known,
-                      decay_known, states, phases, aux, events, params, tables, deltas, actuator_fm, log, log_n,
+def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n_under, n_known, h_known,
+                      exponent_known, decay_known, states, phases, aux, events, params, tables, deltas, actuator_fm, log, log_n,
                       log_interval, block, command, position, rate, output, saturated, effort, saturation_time,
                       peak_deflection, peak_rate, rate_limit, tau, lim, kind, half_play, backlash, panels, result):
     """Fly the plant to ``t_next`` and on through every following instant at which only the fin servos are due.
@@ -58,15 +61,16 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
     ``t_stop``). Stops after the plant's step to an instant where another block is due (``t_other``), the
     flight ends or ``t_stop`` is reached, the number of flights under their parachute is no longer
     ``n_under``, or the servo step's decay is not among ``decay_known`` (NumPy's exponentials of
-    ``exponent_known`` for the step lengths ``h_known``). ``result`` gets the time reached, the flights
-    still running, the servo's next sample count, its last sample time and the number of servo steps
-    taken. Returns the servos' position, rate and output shaft after the last step (new arrays).
+    ``exponent_known``, one column per step length of ``h_known``, the first ``n_known`` of them filled).
+    ``result`` gets the time reached, the flights still running, the servo's next sample count, its last
+    sample time, the number of servo steps taken and the step length that was not in the table (NaN). Returns the servos' position, rate and output shaft after the last step (new arrays).
     """
     n, k = position.shape
     position, rate, output = position.copy(), rate.copy(), output.copy()
     steps = 0
     running = 0
     t = t_next
+    missing = np.nan
     while True:
         running = advance_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm, log,
                                      log_n, log_interval, block)
@@ -79,10 +83,14 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
                 under += 1
         if under != n_under or t_other <= t + DUE_TOLERANCE or count * period > t + DUE_TOLERANCE:
             break
-        if steps >= h_known.shape[0]:
-            break
         h = t - t_servo
-        if h != h_known[steps]:
+        col = -1
+        for c in range(n_known):
+            if h_known[c] == h:
+                col = c
+                break
+        if col < 0:
+            missing = h
             break
         exponent = _first_order_exponent(h, command, position, rate_limit, tau, kind)
         decay = np.empty((n, k))
@@ -90,8 +98,8 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
         for i in range(n):
             for j in range(k):
                 e = exponent[i, j]
-                if e == exponent_known[i, steps]:
-                    decay[i, j] = decay_known[i, steps]
+                if e == exponent_known[i, col]:
+                    decay[i, j] = decay_known[i, col]
                 elif e == 0.0:
                     decay[i, j] = 1.0  # (NumPy's exp of ±0)
                 else:
@@ -120,6 +128,7 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
     result[R_COUNT] = count
     result[R_T_SERVO] = t_servo
     result[R_STEPS] = steps
+    result[R_MISSING] = missing
     return position, rate, output
 
 
@@ -137,8 +146,24 @@ class ServoStretch:
         self.deflections_key = (block.name, "deflections")
         self.state_key = (block.name, "state")
         self._panels = np.ascontiguousarray(block.panels, dtype=np.int64)
-        self._result = np.zeros(5)
+        self._result = np.zeros(6)
         self._compiled = None
+        n = self.servo.output.shape[0]
+        # NumPy's decays exp(−h/τ) of each flight for the step lengths h met so far, one column each
+        self._n_known = 0
+        self._h = np.full(TABLE_SIZE, np.nan)
+        self._exponent = np.zeros((n, TABLE_SIZE))
+        self._decay = np.zeros((n, TABLE_SIZE))
+
+    def _learn(self, h: float) -> None:
+        """Add the step length ``h`` to the table: the exponent −h/τ as the servo makes it, and NumPy's exp of it."""
+        c = self._n_known
+        with np.errstate(divide="ignore", invalid="ignore"):  # (an ideal servo, τ = 0, takes no decay)
+            exponent = -h / self.servo._tau
+            self._exponent[:, c] = exponent[:, 0]
+            self._decay[:, c] = np.exp(exponent)[:, 0]
+        self._h[c] = h
+        self._n_known = c + 1
 
     @classmethod
     def for_loop(cls, software, loop, fin_loads: bool) -> "ServoStretch | None":
@@ -179,26 +204,19 @@ class ServoStretch:
         there; the servos, their schedule and their latest messages are as the Python path leaves them.
         """
         sched, servo, fins = self.schedule, self.servo, self.block
-        t_other = self._t_other()
-        # the servo instants before the next other block's, and NumPy's decay for each step length
-        counts = sched.count + sched.stride * np.arange(1, MAX_STEPS)
-        times = np.concatenate([[sched.next_time], counts * sched.period])  # (as Schedule.advance makes them)
-        times = times[times < min(t_other, t_stop)]
-        h_known = times - np.concatenate([[fins._t], times[:-1]])  # (as FinServoActuator.step makes them)
-        with np.errstate(divide="ignore", invalid="ignore"):  # (an ideal servo, τ = 0, takes no decay)
-            exponent_known = -h_known[None, :] / servo._tau
-            decay_known = np.exp(exponent_known)
         n_under = int(np.count_nonzero(phases >= L.DESCENT))
-        args = (float(t_next), float(t_stop), float(t_other), int(sched.count), int(sched.stride), float(sched.period),
-                float(fins._t), n_under, h_known, exponent_known, decay_known, states, phases, aux, events, params,
-                tables, deltas, actuator_fm, logbuf, log_n, float(log_interval), block, servo.command, servo.position,
-                servo.rate, servo.output, servo.saturated, servo.effort, servo.saturation_time, servo.peak_deflection,
-                servo.peak_rate, servo._rate, servo._tau, servo._lim, servo._kind, 0.5 * servo.backlash,
-                servo.backlash > 0.0, self._panels, self._result)
+        args = (float(t_next), float(t_stop), float(self._t_other()), int(sched.count), int(sched.stride),
+                float(sched.period), float(fins._t), n_under, self._n_known, self._h, self._exponent, self._decay,
+                states, phases, aux, events, params, tables, deltas, actuator_fm, logbuf, log_n, float(log_interval),
+                block, servo.command, servo.position, servo.rate, servo.output, servo.saturated, servo.effort,
+                servo.saturation_time, servo.peak_deflection, servo.peak_rate, servo._rate, servo._tau, servo._lim,
+                servo._kind, 0.5 * servo.backlash, servo.backlash > 0.0, self._panels, self._result)
         if self._compiled is None:
             self._compiled = entry_point(fly_servo_stretch, *args)
         position, rate, output = self._compiled(*args)
         r = self._result
+        if r[R_MISSING] == r[R_MISSING] and self._n_known < TABLE_SIZE:
+            self._learn(float(r[R_MISSING]))  # (that instant goes to the Python loop; the next runs know it)
         steps = int(r[R_STEPS])
         if steps:
             t_servo = float(r[R_T_SERVO])

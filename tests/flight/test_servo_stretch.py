@@ -132,3 +132,16 @@ def test_a_wrapped_servo_step_takes_the_python_loop(tmp_path):
     real = tabs.step
     tabs.step = lambda t, inputs: real(t, inputs)  # a team's wrapper, say, logging the servo
     assert S.ServoStretch.for_loop(software, software.start(1), fin_loads=False) is None
+
+
+def test_a_full_table_of_step_lengths_hands_the_unknown_steps_to_the_python_loop(tmp_path, monkeypatch):
+    """With room for one step length only, the steps of the others are the Python loop's, and the flight is the same."""
+    loaded, model = _rocket(tmp_path, EKF_ROCKET)
+    monkeypatch.setattr(S, "TABLE_SIZE", 1)
+    spy = _Spy(monkeypatch)
+    fast = _fly(loaded, model)
+    assert spy.runs > 1000 and spy.handed_back > 1000
+    with monkeypatch.context() as m:
+        _without_stretch(m)
+        slow = _fly(loaded, model)
+    _same(fast, slow)
