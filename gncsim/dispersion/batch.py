@@ -29,10 +29,11 @@ from ..errors import GncsimInputError
 from ..flight.log import SUMMARY_KEYS, FlightLog
 from ..flight.parameters import apply_values, pack_params
 from ..flight.plant import Plant
-from ..flight.passive import fly_passive
-from .software import batch_flight_software, block_metrics, check_software_values, metric_columns
+from ..flight.passive import build_compiled_plant, fly_passive
+from .software import (batch_flight_software, block_metrics, check_software_values, has_flight_software,
+                       metric_columns)
 
-__all__ = ["OUTCOME_KEYS", "evaluate_batch", "fly_logged"]
+__all__ = ["OUTCOME_KEYS", "evaluate_batch", "fly_logged", "prepare_compiled_plant"]
 
 #: Numeric outcomes recorded for every sample (the ``fly --json`` keys plus a few more).
 OUTCOME_KEYS = SUMMARY_KEYS + ("max_dynamic_pressure_pa", "burnout_altitude_m", "apogee_east_m", "apogee_north_m",
@@ -75,6 +76,18 @@ def _template(study) -> Plant:
     if "template" not in c:
         c["template"] = Plant.from_model(study.model, 1)
     return c["template"]
+
+
+def prepare_compiled_plant(study) -> None:
+    """Build, before the workers start, the plant compiled ahead of time that the passive batches of ``study`` fly.
+
+    A worker never builds it (:func:`~gncsim.flight.passive.fly_passive` with ``build=False``, so that no worker
+    waits for another's build); without it each worker pays numba's start-up, about a second. The build
+    happens once per installation and sources (:mod:`gncsim.dynamics.aot`); a rocket with flight software
+    (numba's JIT) needs nothing.
+    """
+    if not has_flight_software(study.loaded):
+        build_compiled_plant(_template(study))
 
 
 def _prepare(study, values: np.ndarray, seeds: np.ndarray):

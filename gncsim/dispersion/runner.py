@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import GncsimInputError
-from .batch import OUTCOME_KEYS, evaluate_batch
+from .batch import OUTCOME_KEYS, evaluate_batch, prepare_compiled_plant
 from .software import FIXED_BATCH_SIZE, flies_under_parachute, metric_columns
 from .options import check_dask_address, check_samples, check_seed, check_workers, usable_cores
 from .sampling import random_seed, sample_values, turbulence_seeds, unit_design
@@ -453,6 +453,8 @@ def run_montecarlo(study, n: int | None = None, *, seed: int | None = None, out:
     values, seeds = design(study, n, seed)
     done = store.completed()
     todo = np.setdiff1d(np.arange(n), done)
+    if len(todo) and task is evaluate_batch and dask in (None, "local"):
+        prepare_compiled_plant(study)  # (the workers of this machine then fly passive batches on it)
     interrupted = False
     computed = 0
     with _progress(progress) as bar:

@@ -49,7 +49,7 @@ import numpy as np
 from .cache import sources_digest
 
 __all__ = ["ENV_SWITCH", "ENV_DIR", "AotUnavailable", "argument_spec", "module_name", "cache_dir",
-           "advance_function", "ar1_filter_function", "build_module"]
+           "disabled", "advance_function", "ar1_filter_function", "build_module"]
 
 #: Environment variable: ``0``, ``off``, ``no`` or ``false`` takes numba's JIT always.
 ENV_SWITCH = "GNCSIM_AOT"
@@ -148,7 +148,8 @@ def _writable(folder: Path) -> bool:
     return os.access(folder, os.W_OK)
 
 
-def _disabled() -> bool:
+def disabled() -> bool:
+    """Whether ``GNCSIM_AOT`` switches the plant compiled ahead of time off (numba's JIT always)."""
     return os.environ.get(ENV_SWITCH, "").strip().lower() in ("0", "off", "no", "false")
 
 
@@ -170,7 +171,7 @@ def advance_function(args, directory: Path | None = None, build: bool = True) ->
     callable
         A function of the same arguments and results as :func:`gncsim.dynamics.kernel.advance`.
     """
-    spec = None if _disabled() else argument_spec(args)
+    spec = None if disabled() else argument_spec(args)
     if spec is not None:
         name = module_name(spec)
         folder = Path(directory) if directory is not None else cache_dir()
@@ -214,7 +215,7 @@ def ar1_filter_function(directory: Path | None = None) -> Callable:
     callable
         ``ar1_filter(drive, rho)``, the same results either way.
     """
-    if not _disabled():
+    if not disabled():
         key = str(directory)  # (the default folder is found once: a batch draws a flight at a time)
         if key not in _filters:
             folder = Path(directory) if directory is not None else cache_dir()

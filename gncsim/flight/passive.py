@@ -17,7 +17,7 @@ from ..dynamics.aot import advance_function
 from .log import BatchResult
 from .plant import Plant
 
-__all__ = ["rows_needed", "flight_buffers", "fly_passive"]
+__all__ = ["rows_needed", "flight_buffers", "fly_passive", "build_compiled_plant"]
 
 
 def rows_needed(plant: Plant, log_interval: float) -> int:
@@ -81,8 +81,34 @@ def fly_passive(plant: Plant, software=None, *, log: bool = True, log_interval: 
     if software is not None:
         raise ValueError("fly_passive flies without flight software; use gncsim.flight.simulation.simulate")
     states, phases, aux, events, logbuf, log_n, log_interval, t_stop = flight_buffers(plant, log, log_interval, t_end)
-    n = plant.n
-    args = (t_stop, states, phases, aux, events, plant.params, plant.tables, np.zeros((n, max(plant.n_fins, 1))),
-            np.zeros((n, 6)), logbuf, log_n, log_interval)
+    args = _advance_arguments(plant, states, phases, aux, events, logbuf, log_n, log_interval, t_stop)
     advance_function(args, build=build)(*args)
     return BatchResult(plant=plant, states=states, phases=phases, events=events, log=logbuf, log_rows=log_n)
+
+
+def build_compiled_plant(plant: Plant) -> None:
+    """Build the plant compiled ahead of time for flights of ``plant``'s kind, if it is not there yet.
+
+    What a Monte Carlo driver does before its workers start: a worker never builds the module
+    (:func:`fly_passive` with ``build=False``), and without it every worker pays numba's start-up. Nothing
+    is flown; with ``GNCSIM_AOT=0`` nothing is done. A build that fails says so once, as for a flight.
+
+    Parameters
+    ----------
+    plant : Plant
+        A batch of the flights to come (its argument types name the module).
+    """
+    from ..dynamics import aot
+
+    if aot.disabled():
+        return
+    states, phases, aux, events, logbuf, log_n, log_interval, t_stop = flight_buffers(plant, False, None, None)
+    advance_function(_advance_arguments(plant, states, phases, aux, events, logbuf, log_n, log_interval, t_stop),
+                     build=True)
+
+
+def _advance_arguments(plant, states, phases, aux, events, logbuf, log_n, log_interval, t_stop) -> tuple:
+    """The arguments of the one :func:`gncsim.dynamics.kernel.advance` call of a passive flight of ``plant``."""
+    n = plant.n
+    return (t_stop, states, phases, aux, events, plant.params, plant.tables, np.zeros((n, max(plant.n_fins, 1))),
+            np.zeros((n, 6)), logbuf, log_n, log_interval)

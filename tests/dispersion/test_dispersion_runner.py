@@ -96,3 +96,24 @@ def test_dask_local_cluster_on_loopback(reference, calisto_study, tmp_path):
     run = run_montecarlo(calisto_study, N, seed=11, out=tmp_path / "d", workers=2, dask="local", batch_size=3,
                          progress=False)
     _same(reference.table, run.table)
+
+
+def test_a_local_run_prepares_the_compiled_plant_before_its_workers_start(calisto_study, tmp_path, monkeypatch):
+    """The driver builds the plant compiled ahead of time (``prepare_compiled_plant``) once, before any batch;
+    a resumed run with nothing left to fly does not."""
+    import gncsim.dispersion.runner as runner
+
+    events = []
+    monkeypatch.setattr(runner, "prepare_compiled_plant", lambda study: events.append("prepare"))
+    real = runner.run_batches
+
+    def batches(*a, **k):
+        events.append("batches")
+        yield from real(*a, **k)
+
+    monkeypatch.setattr(runner, "run_batches", batches)
+    run = run_montecarlo(calisto_study, 4, seed=3, out=tmp_path / "run", workers=1, progress=False)
+    assert events == ["prepare", "batches"] and run.n_done == 4
+    events.clear()
+    run_montecarlo(calisto_study, resume=tmp_path / "run", workers=1, progress=False)
+    assert "prepare" not in events

@@ -442,3 +442,48 @@ def test_a_monte_carlo_batch_on_the_built_module_loads_neither_scipy_nor_numba(b
     loaded = json.loads(done.stdout.strip().splitlines()[-1])
     for name in ("scipy.signal", "scipy.stats", "scipy.linalg", "numba"):
         assert not [m for m in loaded if m == name or m.startswith(name + ".")], f"the batch loaded {name}"
+
+
+def test_the_monte_carlo_driver_builds_the_module_its_workers_look_for(tmp_path, monkeypatch):
+    """``prepare_compiled_plant`` builds the module for the argument types of the study's batches (and a worker,
+    which never builds, then finds it); with the module there or the switch off it builds nothing."""
+    from gncsim.dispersion.batch import evaluate_batch, prepare_compiled_plant
+    from gncsim.dispersion.runner import design
+    from gncsim.dispersion.study import load_study
+
+    study = load_study(ROCKETS / "calisto_montecarlo.yaml")
+    monkeypatch.setenv(aot.ENV_DIR, str(tmp_path))
+    built = []
+
+    def build(spec, name, folder):
+        built.append(name)
+        raise aot.AotUnavailable("not built in this test")
+
+    monkeypatch.setattr(aot, "build_module", build)
+    monkeypatch.setenv(aot.ENV_SWITCH, "0")
+    prepare_compiled_plant(study)
+    assert built == []
+    monkeypatch.delenv(aot.ENV_SWITCH)
+    prepare_compiled_plant(study)
+    assert len(built) == 1
+    looked_for = []
+    real = aot.advance_function
+
+    def spy(args, directory=None, build=True):
+        looked_for.append((aot.module_name(aot.argument_spec(args)), build))
+        return real(args, directory, build)
+
+    monkeypatch.setattr("gncsim.flight.passive.advance_function", spy)
+    values, seeds = design(study, 5, 2)
+    evaluate_batch(study, np.arange(5), values, seeds)
+    assert looked_for == [(built[0], False)]
+
+
+def test_a_rocket_with_flight_software_builds_nothing_for_its_monte_carlo(tmp_path, monkeypatch):
+    from gncsim.dispersion.batch import prepare_compiled_plant
+    from gncsim.dispersion.study import load_study
+
+    monkeypatch.setenv(aot.ENV_DIR, str(tmp_path))
+    monkeypatch.setattr(aot, "build_module", lambda *a: pytest.fail("built a module for flights that take the JIT"))
+    prepare_compiled_plant(load_study(ROCKETS / "fin_tabs_114in_ekf_montecarlo.yaml"))
+    assert list(tmp_path.iterdir()) == []
