@@ -19,6 +19,10 @@ of one period apart, so h takes a handful of values, each learnt the first time 
 exponent is not in the table (a new step length, or a servo that stops slewing within the step) ends
 the run there, so that the Python path takes that instant.
 
+A truth navigation (:class:`~gncsim.gnc.blocks.TruthNavigation`, whose estimate is a copy of the truth's
+state: it keeps nothing between samples) may sample within the runs too: its instants there, with or
+without the servos, are taken in the run, and its latest estimate is the one the Python path would leave.
+
 The fast path is taken only where it is exactly the Python path: without records (no per-panel loads, no
 messages kept), with one fin servo block (first order, no deadband, gncsim's own
 :class:`~gncsim.gnc.actuators.fins.FinServoActuator`) as the only producer of fin deflections, and no
@@ -33,8 +37,9 @@ from ..dynamics import layout as L
 from ..dynamics.jit import njit
 from ..gnc.actuators.fins import FinServoActuator
 from ..gnc.actuators.servo import _account, _first_order_end, _first_order_exponent
-from ..gnc.messages import FinDeflections, FinServoState
-from .truth import advance_and_sample, entry_point
+from ..gnc.blocks import TruthNavigation
+from ..gnc.messages import FinDeflections, FinServoState, NavEstimate
+from .truth import STATE_COLUMNS, advance_and_sample, entry_point
 
 __all__ = ["ServoStretch"]
 
@@ -45,25 +50,29 @@ DUE_TOLERANCE = 1e-9
 TABLE_SIZE = 32
 #: Index of each result of the compiled run in its ``result`` array (R_MISSING: the step length whose
 #: decay was not in the table, NaN if none was missing).
-R_T, R_RUNNING, R_COUNT, R_T_SERVO, R_STEPS, R_MISSING = range(6)
+R_T, R_RUNNING, R_COUNT, R_T_SERVO, R_STEPS, R_MISSING, R_NAV_COUNT, R_NAV_T, R_NAV_STEPS = range(9)
 
 
 @njit(cache=True)
-def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n_under, n_known, h_known,
-                      exponent_known, decay_known, states, phases, aux, events, params, tables, deltas, actuator_fm, log, log_n,
+def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, nav, nav_count, nav_stride,
+                      nav_period, state_columns, nav_state, n_under, n_known, h_known, exponent_known, decay_known,
+                      states, phases, aux, events, params, tables, deltas, actuator_fm, log, log_n,
                       log_interval, block, command, position, rate, output, saturated, effort, saturation_time,
                       peak_deflection, peak_rate, rate_limit, tau, lim, kind, half_play, backlash, panels, result):
     """Fly the plant to ``t_next`` and on through every following instant at which only the fin servos are due.
 
-    At each instant: the plant's step there and its truth block (``block``), then, if only the servos are
-    due, their step with the held ``command`` (:mod:`gncsim.gnc.actuators.servo`) and the new deflections in
-    ``deltas`` (zero for a flight under its parachute), then the next instant, min(servo, ``t_other``,
-    ``t_stop``). Stops after the plant's step to an instant where another block is due (``t_other``), the
+    At each instant: the plant's step there and its truth block (``block``), then, if only the servos (and,
+    with ``nav``, a truth navigation, whose schedule is ``nav_count``, ``nav_stride``, ``nav_period``) are
+    due, the servos' step with the held ``command`` (:mod:`gncsim.gnc.actuators.servo`) and the new
+    deflections in ``deltas`` (zero for a flight under its parachute), and the navigation's estimate, the
+    truth block's ``state_columns``, into ``nav_state``; then the next instant, min(servo, navigation,
+    ``t_other``, ``t_stop``). Stops after the plant's step to an instant where another block is due (``t_other``), the
     flight ends or ``t_stop`` is reached, the number of flights under their parachute is no longer
     ``n_under``, or the servo step's decay is not among ``decay_known`` (NumPy's exponentials of
     ``exponent_known``, one column per step length of ``h_known``, the first ``n_known`` of them filled).
     ``result`` gets the time reached, the flights still running, the servo's next sample count, its last
-    sample time, the number of servo steps taken and the step length that was not in the table (NaN). Returns the servos' position, rate and output shaft after the last step (new arrays).
+    sample time, the number of servo steps taken, the step length that was not in the table (NaN), and
+    the navigation's next sample count, last sample time and number of samples taken. Returns the servos' position, rate and output shaft after the last step (new arrays).
     """
     n, k = position.shape
     position, rate, output = position.copy(), rate.copy(), output.copy()
@@ -71,6 +80,8 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
     running = 0
     t = t_next
     missing = np.nan
+    nav_t = np.nan
+    nav_steps = 0
     while True:
         running = advance_and_sample(t_next, states, phases, aux, events, params, tables, deltas, actuator_fm, log,
                                      log_n, log_interval, block)
@@ -81,8 +92,20 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
         for i in range(n):
             if phases[i] >= L.DESCENT:
                 under += 1
-        if under != n_under or t_other <= t + DUE_TOLERANCE or count * period > t + DUE_TOLERANCE:
+        servo_due = count * period <= t + DUE_TOLERANCE
+        nav_due = nav and nav_count * nav_period <= t + DUE_TOLERANCE
+        if under != n_under or t_other <= t + DUE_TOLERANCE or not (servo_due or nav_due):
             break
+        if nav_due and not servo_due:
+            # the navigation's sample alone (the plant inputs are unchanged)
+            for i in range(n):
+                for c in range(state_columns.shape[0]):
+                    nav_state[i, c] = block[i, state_columns[c]]
+            nav_t = t
+            nav_count += nav_stride
+            nav_steps += 1
+            t_next = min(min(min(count * period, nav_count * nav_period), t_other), t_stop)
+            continue
         h = t - t_servo
         col = -1
         for c in range(n_known):
@@ -115,6 +138,13 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
         t_servo = t
         count += stride
         steps += 1
+        if nav_due:  # (the estimate is a copy of the truth's state there, TruthNavigation.step)
+            for i in range(n):
+                for c in range(state_columns.shape[0]):
+                    nav_state[i, c] = block[i, state_columns[c]]
+            nav_t = t
+            nav_count += nav_stride
+            nav_steps += 1
         # the plant inputs of FlightSoftware.plant_inputs: the sum over one producer, zero under the parachute
         for i in range(n):
             for c in range(deltas.shape[1]):
@@ -122,13 +152,16 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
             if phases[i] < L.DESCENT:
                 for j in range(k):
                     deltas[i, panels[j]] = 0.0 + output[i, j]
-        t_next = min(min(count * period, t_other), t_stop)
+        t_next = min(min(min(count * period, nav_count * nav_period if nav else np.inf), t_other), t_stop)
     result[R_T] = t
     result[R_RUNNING] = running
     result[R_COUNT] = count
     result[R_T_SERVO] = t_servo
     result[R_STEPS] = steps
     result[R_MISSING] = missing
+    result[R_NAV_COUNT] = nav_count
+    result[R_NAV_T] = nav_t
+    result[R_NAV_STEPS] = nav_steps
     return position, rate, output
 
 
@@ -138,15 +171,17 @@ class ServoStretch:
     Make one with :meth:`for_loop`, which gives None where the fast path would not be the Python path.
     """
 
-    def __init__(self, software, loop, item, block):
-        self.software, self.loop, self.item, self.block = software, loop, item, block
+    def __init__(self, software, loop, item, block, nav_item=None):
+        self.software, self.loop, self.item, self.block, self.nav_item = software, loop, item, block, nav_item
         self.servo = block.servo
         self.schedule = item.schedule
-        self.others = [s for s in loop.timeline if s is not item.schedule]
+        self.nav_schedule = nav_item.schedule if nav_item is not None else None
+        self.others = [s for s in loop.timeline if s is not item.schedule and s is not self.nav_schedule]
+        self.nav_key = (nav_item.name, "estimate") if nav_item is not None else None
         self.deflections_key = (block.name, "deflections")
         self.state_key = (block.name, "state")
         self._panels = np.ascontiguousarray(block.panels, dtype=np.int64)
-        self._result = np.zeros(6)
+        self._result = np.zeros(9)
         self._compiled = None
         n = self.servo.output.shape[0]
         # NumPy's decays exp(−h/τ) of each flight for the step lengths h met so far, one column each
@@ -184,14 +219,21 @@ class ServoStretch:
             return None
         if getattr(item.step, "__func__", None) is not FinServoActuator.step:  # (not a wrapped or replaced step)
             return None
-        return cls(software, loop, item, block)
+        # a truth navigation (stateless: its estimate is the truth's state) may sample within the runs
+        navs = [it for it in loop.plan if type(it.block) is TruthNavigation
+                and getattr(it.step, "__func__", None) is TruthNavigation.step]
+        return cls(software, loop, item, block, navs[0] if len(navs) == 1 else None)
 
     def ready(self, t_next: float) -> bool:
         """Whether the instant ``t_next`` is one at which only the servos are due (the fast path's use)."""
         if self.item.check:  # (the block's outputs are checked at its first call, in the Python path)
             return False
-        s = self.schedule.next_time
-        return s <= t_next + DUE_TOLERANCE and self._t_other() > t_next + DUE_TOLERANCE
+        if self.nav_item is not None and self.nav_item.check:
+            return False
+        due = self.schedule.next_time <= t_next + DUE_TOLERANCE
+        if self.nav_schedule is not None:
+            due = due or self.nav_schedule.next_time <= t_next + DUE_TOLERANCE
+        return due and self._t_other() > t_next + DUE_TOLERANCE
 
     def _t_other(self) -> float:
         return min([s.next_time for s in self.others], default=np.inf)
@@ -203,10 +245,13 @@ class ServoStretch:
         The plant is at the returned time with its truth in ``block``, as after the Python path's plant step
         there; the servos, their schedule and their latest messages are as the Python path leaves them.
         """
-        sched, servo, fins = self.schedule, self.servo, self.block
+        sched, servo, fins, nav = self.schedule, self.servo, self.block, self.nav_schedule
         n_under = int(np.count_nonzero(phases >= L.DESCENT))
+        nav_state = np.empty((states.shape[0], STATE_COLUMNS.size))  # (new for each run: a message keeps it)
+        nav_args = (True, int(nav.count), int(nav.stride), float(nav.period)) if nav is not None else (False, 0, 1, 1.0)
         args = (float(t_next), float(t_stop), float(self._t_other()), int(sched.count), int(sched.stride),
-                float(sched.period), float(fins._t), n_under, self._n_known, self._h, self._exponent, self._decay,
+                float(sched.period), float(fins._t), *nav_args, STATE_COLUMNS, nav_state, n_under, self._n_known,
+                self._h, self._exponent, self._decay,
                 states, phases, aux, events, params, tables, deltas, actuator_fm, logbuf, log_n, float(log_interval),
                 block, servo.command, servo.position, servo.rate, servo.output, servo.saturated, servo.effort,
                 servo.saturation_time, servo.peak_deflection, servo.peak_rate, servo._rate, servo._tau, servo._lim,
@@ -236,5 +281,12 @@ class ServoStretch:
             latest[self.state_key] = FinServoState(t_servo, commanded=servo.command, actual=output, rate=servo.rate,
                                                    saturated=servo.saturated, hinge_moment=fins._no_hinge,
                                                    force_moment=fins._no_loads)
+        if int(r[R_NAV_STEPS]):
+            nav_t = float(r[R_NAV_T])
+            nav.last_time = nav_t
+            nav.count = int(r[R_NAV_COUNT])
+            if nav.next_time != np.inf:
+                nav.next_time = nav.count * nav.period
+            self.loop.latest[self.nav_key] = NavEstimate(nav_t, nav_state)
         self.loop.next = None
         return float(r[R_T]), int(r[R_RUNNING])

@@ -31,7 +31,7 @@ from ..dynamics.mass import cg_rate, mass_properties
 from ..dynamics.motion import D_AX, D_AY, D_AZ, D_FAX, D_FAY, D_FAZ, D_THRUST, N_DIAG, derivatives
 from ..dynamics.tables import flight_tables
 
-__all__ = ["PlantTruth", "truth_sample", "specific_force_body", "advance_and_sample", "truth_from_block", "N_TRUTH",
+__all__ = ["PlantTruth", "STATE_COLUMNS", "truth_sample", "specific_force_body", "advance_and_sample", "truth_from_block", "N_TRUTH",
            "entry_point", "truth_block", "TRUTH_COLUMNS"]
 
 # columns of the compiled output
@@ -279,6 +279,8 @@ _FIELD_COLUMNS = {
 #: Columns of the truth block holding the state (p_I, v_B, q_IB, ω_B, m), in the order of ``PlantTruth.state``.
 _STATE_COLUMNS = np.array([_POS, _POS + 1, _POS + 2, _VEL_B, _VEL_B + 1, _VEL_B + 2, _QUAT, _QUAT + 1, _QUAT + 2,
                            _QUAT + 3, _OMEGA, _OMEGA + 1, _OMEGA + 2, _MASS])
+#: The truth block's columns of the plant's state (p_I, v_B, q_IB, ω_B, m), in the state's order.
+STATE_COLUMNS = _STATE_COLUMNS
 
 
 class _SampledTruth(PlantTruth):

@@ -15,13 +15,14 @@ from gncsim.gnc.software import FlightSoftware
 from tests.conftest import ROCKETS
 
 
-def _rocket(tmp_path, name, edit=None):
-    """A rocket of ``rockets/`` (its actuator edited by ``edit``), loaded, with its model."""
+def _rocket(tmp_path, name, edit=None, sections=None):
+    """A rocket of ``rockets/`` (its actuator edited by ``edit``, top-level ``sections`` set), loaded, with its model."""
     path = ROCKETS / f"{name}.yaml"
     data = yaml.safe_load(path.read_text())
     data["motor"]["file"] = str(path.parent / data["motor"]["file"])
     if edit:
         data["actuators"][0].update(edit)
+    data.update(sections or {})
     out = tmp_path / f"{name}.yaml"
     out.write_text(yaml.safe_dump(data, sort_keys=False))
     loaded = load_rocket_file(out)
@@ -89,6 +90,26 @@ def test_the_compiled_runs_fly_the_python_loops_flight_bit_for_bit(edit, tmp_pat
     _same(fast, slow)
     if edit == {"rate_limit_deg": 5.0}:
         assert spy.handed_back > 0  # the steps whose decay NumPy alone gives went to the Python loop
+
+
+@pytest.mark.parametrize("name, navigation", [
+    ("fin_tabs_114in", None),             # truth navigation at the servos' 400 Hz, the roll PID at 200 Hz
+    ("fin_tabs_114in_attitude", None),    # three PID loops
+    # at 75 Hz the navigation samples between the servos. and the controller.s instants: the controller reads
+    # an estimate made within a run
+    ("fin_tabs_114in", {"type": "truth", "rate_hz": 75}),
+])
+def test_a_truth_navigation_samples_within_the_runs_bit_for_bit(name, navigation, tmp_path, monkeypatch):
+    """The runs take the servo and truth-navigation samples between the controller's, and the controller reads
+    the estimate the Python loop would give it."""
+    loaded, model = _rocket(tmp_path, name, sections={"navigation": navigation} if navigation else None)
+    spy = _Spy(monkeypatch)
+    fast = _fly(loaded, model)
+    assert spy.steps > 4000
+    with monkeypatch.context() as m:
+        _without_stretch(m)
+        slow = _fly(loaded, model)
+    _same(fast, slow)
 
 
 def test_a_batch_of_different_flights_is_flown_alike(tmp_path, monkeypatch):
