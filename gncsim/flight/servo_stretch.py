@@ -96,48 +96,46 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
         nav_due = nav and nav_count * nav_period <= t + DUE_TOLERANCE
         if under != n_under or t_other <= t + DUE_TOLERANCE or not (servo_due or nav_due):
             break
-        if nav_due and not servo_due:
-            # the navigation's sample alone (the plant inputs are unchanged)
-            for i in range(n):
-                for c in range(state_columns.shape[0]):
-                    nav_state[i, c] = block[i, state_columns[c]]
-            nav_t = t
-            nav_count += nav_stride
-            nav_steps += 1
-            t_next = min(min(min(count * period, nav_count * nav_period), t_other), t_stop)
-            continue
-        h = t - t_servo
-        col = -1
-        for c in range(n_known):
-            if h_known[c] == h:
-                col = c
+        if servo_due:
+            h = t - t_servo
+            col = -1
+            for c in range(n_known):
+                if h_known[c] == h:
+                    col = c
+                    break
+            if col < 0:
+                missing = h
                 break
-        if col < 0:
-            missing = h
-            break
-        exponent = _first_order_exponent(h, command, position, rate_limit, tau, kind)
-        decay = np.empty((n, k))
-        known = True
-        for i in range(n):
-            for j in range(k):
-                e = exponent[i, j]
-                if e == exponent_known[i, col]:
-                    decay[i, j] = decay_known[i, col]
-                elif e == 0.0:
-                    decay[i, j] = 1.0  # (NumPy's exp of ±0)
-                else:
-                    known = False
-        if not known:
-            break
-        # the servo step of FinServoActuator.step / ServoBank.advance, in its order
-        _account(h, output, saturated, effort, saturation_time)
-        new_position, new_rate, new_output = np.empty((n, k)), np.empty((n, k)), np.empty((n, k))
-        _first_order_end(h, command, position, rate_limit, tau, lim, kind, decay, new_position, new_rate, output,
-                         new_output, half_play, backlash, peak_deflection, peak_rate)
-        position, rate, output = new_position, new_rate, new_output
-        t_servo = t
-        count += stride
-        steps += 1
+            exponent = _first_order_exponent(h, command, position, rate_limit, tau, kind)
+            decay = np.empty((n, k))
+            known = True
+            for i in range(n):
+                for j in range(k):
+                    e = exponent[i, j]
+                    if e == exponent_known[i, col]:
+                        decay[i, j] = decay_known[i, col]
+                    elif e == 0.0:
+                        decay[i, j] = 1.0  # (NumPy's exp of ±0)
+                    else:
+                        known = False
+            if not known:
+                break
+            # the servo step of FinServoActuator.step / ServoBank.advance, in its order
+            _account(h, output, saturated, effort, saturation_time)
+            new_position, new_rate, new_output = np.empty((n, k)), np.empty((n, k)), np.empty((n, k))
+            _first_order_end(h, command, position, rate_limit, tau, lim, kind, decay, new_position, new_rate, output,
+                             new_output, half_play, backlash, peak_deflection, peak_rate)
+            position, rate, output = new_position, new_rate, new_output
+            t_servo = t
+            count += stride
+            steps += 1
+            # the plant inputs of FlightSoftware.plant_inputs: the sum over one producer, zero under the parachute
+            for i in range(n):
+                for c in range(deltas.shape[1]):
+                    deltas[i, c] = 0.0
+                if phases[i] < L.DESCENT:
+                    for j in range(k):
+                        deltas[i, panels[j]] = 0.0 + output[i, j]
         if nav_due:  # (the estimate is a copy of the truth's state there, TruthNavigation.step)
             for i in range(n):
                 for c in range(state_columns.shape[0]):
@@ -145,13 +143,6 @@ def fly_servo_stretch(t_next, t_stop, t_other, count, stride, period, t_servo, n
             nav_t = t
             nav_count += nav_stride
             nav_steps += 1
-        # the plant inputs of FlightSoftware.plant_inputs: the sum over one producer, zero under the parachute
-        for i in range(n):
-            for c in range(deltas.shape[1]):
-                deltas[i, c] = 0.0
-            if phases[i] < L.DESCENT:
-                for j in range(k):
-                    deltas[i, panels[j]] = 0.0 + output[i, j]
         t_next = min(min(min(count * period, nav_count * nav_period if nav else np.inf), t_other), t_stop)
     result[R_T] = t
     result[R_RUNNING] = running
