@@ -17,6 +17,10 @@ Each finished batch is written to the run directory at once
 replaced and its batches run again (a batch that keeps killing workers is
 recorded as failed); Ctrl-C stops the run, keeping every finished batch.
 
+The local processes are forked (on Linux, when this process runs no other thread: a forked worker
+starts in milliseconds, with this process's imports and compiled plant) or else spawned; a pool that
+replaces one whose worker died is always spawned (:func:`worker_context`).
+
 A local worker process checks every :data:`PARENT_CHECK_INTERVAL_S` seconds
 that the process that started it is alive, and exits if it is not, so that
 killing the driver (``kill -9``) leaves no idle workers behind. The options
@@ -32,6 +36,7 @@ import multiprocessing as mp
 import os
 import signal
 import socket
+import sys
 import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -49,7 +54,7 @@ from .sampling import random_seed, sample_values, turbulence_seeds, unit_design
 from .store import ResultStore
 
 __all__ = ["MonteCarloRun", "design", "run_montecarlo", "run_batches", "default_workers", "default_batch_size", "failed_columns",
-           "connect_dask", "probe_dask_scheduler"]
+           "connect_dask", "probe_dask_scheduler", "worker_context", "start_pool"]
 
 #: Times a batch is retried after the worker running it died.
 MAX_BATCH_ATTEMPTS = 3
@@ -185,13 +190,43 @@ def _serial(study, batches, task):
             yield b, failed_columns(study, *args, reason=f"batch error: {type(exc).__name__}: {exc}")
 
 
-def _processes(study, batches, task, workers):
-    ctx = mp.get_context("spawn")
+def worker_context():
+    """The start method of a pool of local workers: fork on Linux while this process runs no other thread, else spawn.
+
+    A forked worker starts in milliseconds (a spawned one imports NumPy, the study's classes and the plant
+    again, about 0.45 s) and flies the same batches to the same bits. Forking a process that runs other
+    threads can leave a child with a lock one of them held, so a process with threads spawns.
+    """
+    if sys.platform.startswith("linux") and threading.active_count() == 1 and "fork" in mp.get_all_start_methods():
+        return mp.get_context("fork")
+    return mp.get_context("spawn")
+
+
+def _ready():
+    """A task that does nothing (it makes a new pool start its processes)."""
+    return None
+
+
+def start_pool(study, workers: int) -> ProcessPoolExecutor:
+    """A pool of ``workers`` local processes for ``study``, started now (see :func:`worker_context`).
+
+    :func:`run_montecarlo` starts its pool before its progress bar's thread, so that the workers can be forked.
+    """
+    ex = ProcessPoolExecutor(max_workers=workers, mp_context=worker_context(), initializer=_init_worker,
+                             initargs=(study, os.getpid()))
+    ex.submit(_ready)  # (a pool starts its processes at its first task)
+    return ex
+
+
+def _processes(study, batches, task, workers, pool=None):
     pending = dict(batches)
     attempts = {b: 0 for b in pending}
     while pending:
-        ex = ProcessPoolExecutor(max_workers=min(workers, len(pending)), mp_context=ctx, initializer=_init_worker,
-                                 initargs=(study, os.getpid()))
+        if pool is not None:
+            ex, pool = pool, None
+        else:  # (a first pool, or the one that replaces a pool whose worker died: spawned, threads are running)
+            ex = ProcessPoolExecutor(max_workers=min(workers, len(pending)), mp_context=mp.get_context("spawn"),
+                                     initializer=_init_worker, initargs=(study, os.getpid()))
         broken = False
         try:
             futures = {ex.submit(_pool_task, task, *pending[b]): b for b in pending}
@@ -333,7 +368,7 @@ def default_batch_size(study, n: int, workers: int) -> int:
 
 
 def run_batches(study, indices, values, seeds, *, workers: int | None = None, dask: str | None = None,
-                batch_size: int | None = None, task=evaluate_batch):
+                batch_size: int | None = None, task=evaluate_batch, pool: ProcessPoolExecutor | None = None):
     """Yield ``(batch_indices, columns)`` as batches finish, in completion order.
 
     Parameters
@@ -355,6 +390,9 @@ def run_batches(study, indices, values, seeds, *, workers: int | None = None, da
         the flight software runs under the parachute, :func:`~.software.flies_under_parachute`).
     task : callable
         ``task(study, indices, values, seeds) -> columns`` (default :func:`evaluate_batch`).
+    pool : ProcessPoolExecutor, optional
+        Local processes already started (:func:`start_pool`) for the first batches; shut down when done.
+        Without it a pool of spawned processes is started when local processes are used.
     """
     indices = np.asarray(indices, dtype=np.int64)
     n = len(indices)
@@ -372,7 +410,10 @@ def run_batches(study, indices, values, seeds, *, workers: int | None = None, da
     elif workers <= 1 or len(batches) == 1:
         gen = _serial(study, batches, task)
     else:
-        gen = _processes(study, batches, task, workers)
+        gen = _processes(study, batches, task, workers, pool)
+        pool = None
+    if pool is not None:  # (not used)
+        pool.shutdown(wait=False, cancel_futures=True)
     for b, cols in gen:
         yield batches[b][0], cols
 
@@ -455,6 +496,13 @@ def run_montecarlo(study, n: int | None = None, *, seed: int | None = None, out:
     todo = np.setdiff1d(np.arange(n), done)
     if len(todo) and task is evaluate_batch and dask in (None, "local"):
         prepare_compiled_plant(study)  # (the workers of this machine then fly passive batches on it)
+    pool = None
+    n_workers = check_workers(workers) if workers is not None else default_workers()
+    size = batch_size if batch_size is not None else (default_batch_size(study, len(todo), n_workers) if len(todo)
+                                                      else 1)
+    if not dask and n_workers > 1 and len(todo) > size:
+        # started before the progress bar's thread, so that its processes can be forked
+        pool = start_pool(study, min(n_workers, math.ceil(len(todo) / size)))
     interrupted = False
     computed = 0
     with _progress(progress) as bar:
@@ -462,13 +510,16 @@ def run_montecarlo(study, n: int | None = None, *, seed: int | None = None, out:
         t_start = time.perf_counter()
         try:
             for idx, cols in run_batches(study, todo, values[todo], seeds[todo], workers=workers, dask=dask,
-                                         batch_size=batch_size, task=task):
+                                         batch_size=batch_size, task=task, pool=pool):
                 store.write_part(cols)
                 computed += len(idx)
                 rate = computed / max(time.perf_counter() - t_start, 1e-9)
                 bar.update(job, advance=len(idx), rate=f"{rate:.1f}/s")
         except KeyboardInterrupt:
             interrupted = True
+        finally:
+            if pool is not None:  # (already shut down when its batches ran)
+                pool.shutdown(wait=False, cancel_futures=True)
     written = store.write_results()  # streamed from the parts, one chunk at a time
     n_done = 0
     if written is not None:

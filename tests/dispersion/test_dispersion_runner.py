@@ -83,7 +83,20 @@ def _die_once(study, indices, values, seeds):
     return evaluate_batch(study, indices, values, seeds)
 
 
-def test_killed_worker_loses_nothing(reference, calisto_study, tmp_path, monkeypatch):
+def _start_method(monkeypatch, method):
+    import multiprocessing as mp
+
+    import gncsim.dispersion.runner as runner
+
+    if method not in mp.get_all_start_methods():
+        pytest.skip(f"no {method} start method here")
+    monkeypatch.setattr(runner, "worker_context", lambda: mp.get_context(method))
+
+
+@pytest.mark.parametrize("method", ["fork", "spawn"])
+def test_killed_worker_loses_nothing(method, reference, calisto_study, tmp_path, monkeypatch):
+    """Whether the first pool's workers were forked or spawned, a dead worker's batch runs again in a new pool."""
+    _start_method(monkeypatch, method)
     monkeypatch.setenv("GNCSIM_TEST_KILL_MARKER", str(tmp_path / "marker"))
     run = run_montecarlo(calisto_study, N, seed=11, out=tmp_path / "k", workers=2, batch_size=2, progress=False,
                          task=_die_once)
@@ -117,3 +130,60 @@ def test_a_local_run_prepares_the_compiled_plant_before_its_workers_start(calist
     events.clear()
     run_montecarlo(calisto_study, resume=tmp_path / "run", workers=1, progress=False)
     assert "prepare" not in events
+
+
+@pytest.mark.parametrize("method", ["fork", "spawn"])
+def test_forked_and_spawned_workers_fly_the_same_samples(method, reference, calisto_study, tmp_path, monkeypatch):
+    _start_method(monkeypatch, method)
+    run = run_montecarlo(calisto_study, N, seed=11, out=tmp_path / method, workers=2, batch_size=2, progress=False)
+    _same(reference.table, run.table)
+
+
+THREAD_PROBE = """
+import threading
+from gncsim.dispersion.runner import worker_context
+methods = [worker_context().get_start_method()]
+release = threading.Event()
+other = threading.Thread(target=release.wait)
+other.start()
+methods.append(worker_context().get_start_method())
+release.set()
+other.join()
+methods.append(worker_context().get_start_method())
+print(" ".join(methods))
+"""
+
+
+def test_workers_are_forked_only_from_a_process_without_other_threads(tmp_path):
+    """In a fresh process (this one may run other threads, a Dask cluster's): fork, spawn while a thread runs, fork."""
+    import subprocess
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        pytest.skip("fork is taken on Linux only")
+    root = Path(__file__).resolve().parents[2]
+    done = subprocess.run([sys.executable, "-c", THREAD_PROBE], cwd=tmp_path, capture_output=True, text=True,
+                          env=dict(os.environ, PYTHONPATH=str(root)), timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split() == ["fork", "spawn", "fork"]
+
+
+def test_the_run_starts_its_pool_before_its_progress_bar(calisto_study, tmp_path, monkeypatch):
+    """The pool is started (and so can be forked) before the progress bar's thread exists."""
+    import gncsim.dispersion.runner as runner
+
+    events = []
+    real_pool, real_progress = runner.start_pool, runner._progress
+
+    def pool(study, workers):
+        events.append(("pool", workers))
+        return real_pool(study, workers)
+
+    def progress(enabled):
+        events.append(("progress", enabled))
+        return real_progress(enabled)
+
+    monkeypatch.setattr(runner, "start_pool", pool)
+    monkeypatch.setattr(runner, "_progress", progress)
+    run = run_montecarlo(calisto_study, 8, seed=4, out=tmp_path / "run", workers=2, batch_size=2, progress=True)
+    assert events == [("pool", 2), ("progress", True)] and run.n_done == 8
