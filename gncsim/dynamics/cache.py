@@ -25,11 +25,13 @@ __all__ = ["COMPILED_SOURCES", "sources_digest", "install"]
 _PACKAGE = Path(__file__).resolve().parent
 #: Every source file of compiled code that inlines this package's functions: the stamp of all their caches
 #: (``aot.py``, which only finds and loads the ahead-of-time compiled module, compiles nothing), with the
-#: flight loop's compiled runs through the servo-only instants (``flight/servo_stretch.py``) and the servo
-#: functions they call (``gnc/actuators/servo.py``).
+#: flight loop's compiled runs through the servo-only instants (``flight/servo_stretch.py``), the servo
+#: functions they call (``gnc/actuators/servo.py``), and the flight software's compiled passes that share
+#: the scalar helpers of ``gnc/scalar_math.py`` (``pid.py`` too).
 COMPILED_SOURCES = tuple(sorted(p for p in _PACKAGE.glob("*.py") if p.name != "aot.py")) + (
     _PACKAGE.parent / "flight" / "truth.py", _PACKAGE.parent / "flight" / "servo_stretch.py",
-    _PACKAGE.parent / "gnc" / "actuators" / "servo.py")
+    _PACKAGE.parent / "gnc" / "actuators" / "servo.py", _PACKAGE.parent / "gnc" / "controllers" / "pid.py",
+    _PACKAGE.parent / "gnc" / "scalar_math.py")
 
 
 def _stat_key() -> tuple:

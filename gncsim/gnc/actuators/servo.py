@@ -24,8 +24,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from scipy.linalg import expm
+
+from ...dynamics.jit import njit
+from ..scalar_math import clip, maximum, sign
 
 __all__ = ["ServoBank", "DISPERSIBLE"]
 
@@ -195,34 +197,6 @@ class ServoBank:
 
 # ------------------------------------------------------------------ compiled steps (one pass over the batch)
 @njit(cache=True)
-def _clip(x, low, high):
-    """``np.clip`` of a number (NaN stays NaN)."""
-    if x < low:
-        return low
-    if x > high:
-        return high
-    return x
-
-
-@njit(cache=True)
-def _maximum(a, b):
-    """``np.maximum`` of two numbers (NaN wins)."""
-    if a != a or a >= b:
-        return a
-    return b
-
-
-@njit(cache=True)
-def _sign(x):
-    """``np.sign``: −1, 0 or 1, NaN for NaN."""
-    if x > 0.0:
-        return 1.0
-    if x < 0.0:
-        return -1.0
-    return x if x != x else 0.0
-
-
-@njit(cache=True)
 def _latch_command(c, position, lim, resolution, deadband, command, saturated):
     """Resolution, deflection limit and deadband of the commands ``c`` ``(N, k)`` into ``command``, ``saturated``."""
     for i in range(c.shape[0]):
@@ -232,7 +206,7 @@ def _latch_command(c, position, lim, resolution, deadband, command, saturated):
             if resolution > 0.0:
                 x = np.round(x / resolution) * resolution
             saturated[i, j] = abs(x) > limit
-            x = _clip(x, -limit, limit)
+            x = clip(x, -limit, limit)
             if deadband > 0.0 and abs(x - position[i, j]) <= deadband:
                 x = position[i, j]
             command[i, j] = x
@@ -278,13 +252,13 @@ def _first_order(h, command, position, rate_limit, tau, lim, kind, decay, new_po
             c, x0 = command[i, j], position[i, j]
             e0 = c - x0
             if kind[i] == 0:                            # τ = 0: reaches the command within its rate limit
-                x = x0 + _clip(e0, -R * h, R * h)
+                x = x0 + clip(e0, -R * h, R * h)
                 r = (x - x0) / h
             elif kind[i] == 1:                          # no rate limit: exponential decay
                 x = c - e0 * decay[i, j]
                 r = (c - x) / t
             else:                                       # slews at ±R while |c − δ| > Rτ, then decays
-                s = _sign(e0)
+                s = sign(e0)
                 band = R * t                            # the error below which the servo is linear
                 slew = abs(e0) > band
                 t_slew = (abs(e0) - band) / R if slew else 0.0
@@ -295,7 +269,7 @@ def _first_order(h, command, position, rate_limit, tau, lim, kind, decay, new_po
                 else:
                     x = c - e_lin * decay[i, j]
                     r = (c - x) / t
-            new_position[i, j] = _clip(x, -limit, limit)
+            new_position[i, j] = clip(x, -limit, limit)
             new_rate[i, j] = r
 
 
@@ -325,10 +299,10 @@ def _second_order(steps, h, p00, p01, p02, p10, p11, p12, position, rate, comman
             for _ in range(steps):
                 x = p00[i, 0] * x0 + p01[i, 0] * v0 + p02[i, 0] * c
                 v = p10[i, 0] * x0 + p11[i, 0] * v0 + p12[i, 0] * c
-                x = _clip(x, x0 - R * h, x0 + R * h)    # the identity where there is no rate limit (R = ∞)
-                v = _clip(v, -R, R)
+                x = clip(x, x0 - R * h, x0 + R * h)    # the identity where there is no rate limit (R = ∞)
+                v = clip(v, -R, R)
                 pinned = (x >= limit and v > 0.0) or (x <= -limit and v < 0.0)
-                x0 = _clip(x, -limit, limit)
+                x0 = clip(x, -limit, limit)
                 v0 = 0.0 if pinned else v
             new_position[i, j] = x0
             new_rate[i, j] = v0
@@ -341,10 +315,10 @@ def _shaft(position, rate, output, new_output, half_play, backlash, peak_deflect
         peak, fastest = 0.0, 0.0
         for j in range(position.shape[1]):
             x = position[i, j]
-            out = _clip(output[i, j], x - half_play, x + half_play) if backlash else x
+            out = clip(output[i, j], x - half_play, x + half_play) if backlash else x
             new_output[i, j] = out
-            peak = abs(out) if j == 0 else _maximum(peak, abs(out))
-            fastest = abs(rate[i, j]) if j == 0 else _maximum(fastest, abs(rate[i, j]))
+            peak = abs(out) if j == 0 else maximum(peak, abs(out))
+            fastest = abs(rate[i, j]) if j == 0 else maximum(fastest, abs(rate[i, j]))
         if position.shape[1]:
-            peak_deflection[i] = _maximum(peak_deflection[i], peak)
-            peak_rate[i] = _maximum(peak_rate[i], fastest)
+            peak_deflection[i] = maximum(peak_deflection[i], peak)
+            peak_rate[i] = maximum(peak_rate[i], fastest)

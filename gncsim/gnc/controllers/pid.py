@@ -19,8 +19,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ...dynamics.jit import njit
+from ..scalar_math import sign
 from .base import AXIS_INDEX, ControllerBlock, check_signals
 from .signals import RATE_OF, SIGNAL_INDEX, signal_table
 
@@ -130,16 +131,6 @@ class PIDController(ControllerBlock):
 
 
 @njit(cache=True)
-def _sign(x):
-    """``np.sign``: −1, 0 or 1, NaN for NaN."""
-    if x > 0.0:
-        return 1.0
-    if x < 0.0:
-        return -1.0
-    return x if x != x else 0.0
-
-
-@njit(cache=True)
 def _pid(values, active, dt, gains, signal, rate_signal, column, setpoint, limit, tf, integral, rate_f, prev,
          saturated, out):
     """Every loop of every flight at one sample (the module's law; the loop state in place, ``out`` ``(N, 3)``)."""
@@ -160,7 +151,7 @@ def _pid(values, active, dt, gains, signal, rate_signal, column, setpoint, limit
                 prev[i, j] = y if on else math.nan
             p_d = kp * e - kd * ydot
             u_try = p_d + ki * (integral[i, j] + e * dt)
-            winding = abs(u_try) > limit[j] and _sign(e * ki) == _sign(u_try)
+            winding = abs(u_try) > limit[j] and sign(e * ki) == sign(u_try)
             if on and not winding:
                 integral[i, j] = integral[i, j] + e * dt
             elif not on:
